@@ -1,0 +1,32 @@
+# Set-up is two commands: `make reproduce` and `make test`. Each creates .venv when absent.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+OUT ?= report
+
+.PHONY: reproduce test benchmark clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(VENV)/.installed: $(BIN)/python pyproject.toml
+	$(BIN)/python -m pip install --quiet -e .
+	touch $@
+
+$(VENV)/.installed-test: $(VENV)/.installed
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $@
+
+reproduce: $(VENV)/.installed
+	$(BIN)/rayleigh-walker reproduce --out $(OUT)
+
+test: $(VENV)/.installed-test
+	$(BIN)/python -m pytest
+
+benchmark: $(VENV)/.installed
+	$(BIN)/python benchmarks/bench_derive.py
+	$(BIN)/python benchmarks/bench_floquet.py
+
+clean:
+	rm -rf $(VENV) $(OUT) build *.egg-info

@@ -1,0 +1,35 @@
+"""A standalone amsmath document of derived equations; each result writes its own LaTeX."""
+from __future__ import annotations
+
+from typing import Iterable
+
+from .derived import Derived
+
+PREAMBLE = r"""\documentclass[10pt]{article}
+\usepackage[a4paper,margin=2cm]{geometry}
+\usepackage{amsmath,amssymb}
+\allowdisplaybreaks
+\begin{document}
+\section*{rayleigh-walker: derived equations}
+Labousse \& Perrard, \emph{Non-Hamiltonian features of a classical pilot-wave dynamics},
+Phys.\ Rev.\ E (2014). Every equation below was produced by SymPy from its premises;
+dimensionless units of Eq.~(3): time in $1/\omega$, lengths in $V_0/\omega$.
+"""
+
+
+def _escape(text: str) -> str:
+    for a, b in (("\\", r"\textbackslash{}"), ("&", r"\&"), ("%", r"\%"), ("$", r"\$"), ("#", r"\#"),
+                 ("_", r"\_"), ("{", r"\{"), ("}", r"\}"), ("^", r"\^{}"), ("~", r"\~{}")):
+        text = text.replace(a, b)
+    return text
+
+
+def fragment(d: Derived) -> str:
+    """One labelled equation with its paper reference."""
+    return (f"\\paragraph{{{_escape(d.label)}}} {_escape(d.paper)}\n"
+            f"\\begin{{equation}}\\label{{eq:{d.label}}}\n{d.latex()}\n\\end{{equation}}\n")
+
+
+def document(results: Iterable[Derived]) -> str:
+    body = "\n".join(fragment(d) for d in results)
+    return PREAMBLE + body + "\n\\end{document}\n"
