@@ -53,9 +53,13 @@ def _solve(f, y0, t_max, t_eval, rtol, atol, method, units, nstate):
     if not np.all(np.isfinite(flat0)):
         raise ValueError(f"initial={y0.tolist()}: must be finite numbers")
 
-    def rhs(_t, s):
-        st = s.reshape(-1, nstate).T
-        return np.asarray(np.broadcast_arrays(*f(*st)), float).T.reshape(-1)
+    if many:
+        def rhs(_t, s):
+            st = s.reshape(-1, nstate).T
+            return np.asarray(np.broadcast_arrays(*f(*st)), float).T.reshape(-1)
+    else:
+        def rhs(_t, s):
+            return np.array(f(*s.tolist()))
 
     res = solve_ivp(rhs, (0.0, t_max), flat0, method=method, rtol=rtol, atol=atol, dense_output=True,
                     t_eval=t_eval)
@@ -70,7 +74,7 @@ def integrate(Gamma: float, initial, t_max: float, t_eval=None, rtol: float = 1e
     """Integrate Eq. (3) from `initial` = (x, x', y, y') (or an (n, 4) array of them) to t_max."""
     G = finite_real("Gamma", Gamma, positive=True)
     T = finite_real("t_max", t_max, positive=True)
-    f = model.rhs_dimensionless()
+    f = model.rhs_dimensionless("math" if np.ndim(initial) == 1 else "numpy")
     return _solve(lambda a, b, c, d: f(a, b, c, d, G), initial, T, t_eval, rtol, atol, method,
                   "dimensionless (time 1/omega, length V_0/omega)", 4)
 
@@ -79,6 +83,6 @@ def integrate_physical(params: "model.Parameters", initial, t_max: float, t_eval
                        atol: float = 1e-14, method: str = "DOP853") -> Trajectory:
     """Integrate Eq. (2) in SI units: initial = (X [m], V_X [m/s], Y [m], V_Y [m/s]), t in s."""
     T = finite_real("t_max", t_max, positive=True, unit="s")
-    f = model.rhs_dimensional()
+    f = model.rhs_dimensional("math" if np.ndim(initial) == 1 else "numpy")
     w, tv, v0 = params.omega, params.T_V, params.V_0
     return _solve(lambda a, b, c, d: f(a, b, c, d, w, tv, v0), initial, T, t_eval, rtol, atol, method, "SI", 4)

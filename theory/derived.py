@@ -40,6 +40,7 @@ class Comparison:
     paper_form: sp.Basic
     agrees: bool
     detail: str
+    relation: str = ""      # a substitution that maps the derived form onto the printed one, if found
 
 
 @dataclass(frozen=True)

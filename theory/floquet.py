@@ -320,6 +320,20 @@ def derive() -> dict[str, Derived]:
 
 
 @lru_cache(maxsize=None)
+def x_frequencies(backend: str = "numpy"):
+    """Gamma -> {mode: frequency of x(t)} in units of the orbital frequency, |1 + Im lambda_mode|.
+
+    A mode e^{lambda t} of the rotating-frame perturbation appears in x(t) = Re(e^{it}(1 + w)) at
+    the frequency |1 + Im lambda|: 1 for the fast and neutral modes, 1 +- omega for the pair.
+    """
+    c = cardano()
+    lam_modes = {"fast": c["fast"], "neutral": sp.Integer(0), "slow+": c["slow+"], "slow-": c["slow-"]}
+    exprs = {m: sp.Abs(1 + sp.im(e)) for m, e in lam_modes.items()}
+    fns = {m: sp.lambdify(G, e, modules=backend) for m, e in exprs.items()}
+    return lambda g: {m: fn(g) for m, fn in fns.items()}
+
+
+@lru_cache(maxsize=None)
 def lambdified_exponents(backend: str = "numpy"):
     """Gamma -> {mode: mu} generated from the exact roots (numpy: complex arrays; mpmath: mpc)."""
     ex = exponents()

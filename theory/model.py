@@ -109,7 +109,10 @@ def _first_order(eq_rhs, subs_map):
 
 @lru_cache(maxsize=None)
 def rhs_dimensionless(backend: str = "numpy"):
-    """f(x, xdot, y, ydot, Gamma) -> (xdot, xddot, ydot, yddot), generated from Eq. (3)."""
+    """f(x, xdot, y, ydot, Gamma) -> (xdot, xddot, ydot, yddot), generated from Eq. (3).
+
+    backend: 'numpy' (arrays), 'math' (fast scalars) or 'mpmath'.
+    """
     eq = derive()["rayleigh-dimensionless"].equation
     tau = S.tau
     sx, sxd, sy, syd = _state

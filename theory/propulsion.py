@@ -66,12 +66,14 @@ def _paper_compare(derived_eq: sp.Eq, paper_eq: sp.Eq) -> Comparison:
     if base.agrees:
         return Comparison(paper_eq, True, base.detail + "; " + _dim_note(paper_eq))
     mapped = derived_eq.subs(S.C, S.C / S.k_F)
+    relation = ""
     if is_zero((mapped.rhs - mapped.lhs) - (paper_eq.rhs - paper_eq.lhs)):
+        relation = "C k_F -> C"
         how = "the printed form equals the derived one with C k_F replaced by C (the k_F of grad J_0 is dropped)"
     else:
         how = base.detail
     return Comparison(paper_eq, False, f"{how}; printed form: {_dim_note(paper_eq)}; "
-                                       f"derived form: {_dim_note(derived_eq)}")
+                                       f"derived form: {_dim_note(derived_eq)}", relation)
 
 
 @lru_cache(maxsize=None)

@@ -11,6 +11,8 @@ DERIVATIONS = {
     "appendix": "propulsion",
     "energy": "energy",
     "orbits": "orbits",
+    "linearization": "linearization",
+    "floquet": "floquet",
 }
 
 

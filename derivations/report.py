@@ -1,0 +1,133 @@
+"""`reproduce`: run every claim, write report.json, report.md, equations.tex(.pdf) and figures/.
+
+Everything is written into a temporary folder beside DIR and moved into place at the end, so a
+failing run leaves nothing half-written.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+from rayleigh_walker.theory import latex, registry
+
+from . import claims as ledger
+from .figures import FIGURES
+
+
+def pdflatex_available() -> bool:
+    return shutil.which("pdflatex") is not None
+
+
+def compile_pdf(tex_path: str) -> str | None:
+    """Compile with pdflatex -no-shell-escape -halt-on-error in the file's folder; return the PDF path."""
+    folder, name = os.path.split(os.path.abspath(tex_path))
+    cmd = ["pdflatex", "-no-shell-escape", "-halt-on-error", "-interaction=nonstopmode", name]
+    res = subprocess.run(cmd, cwd=folder, capture_output=True, text=True, timeout=120)
+    if res.returncode != 0:
+        tail = "\n".join(res.stdout.splitlines()[-15:])
+        raise RuntimeError(f"pdflatex failed on {name}:\n{tail}")
+    for ext in (".aux", ".log"):
+        p = os.path.join(folder, name[:-4] + ext)
+        if os.path.exists(p):
+            os.remove(p)
+    return os.path.join(folder, name[:-4] + ".pdf")
+
+
+def _md_cell(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v).replace("|", "\\|").replace("\n", " ")
+
+
+def markdown(rows: list[dict]) -> str:
+    counts = {v: sum(r["verdict"] == v for r in rows) for v in ledger.VERDICTS}
+    out = ["# rayleigh-walker: claims ledger", "",
+           "Labousse & Perrard, *Non-Hamiltonian features of a classical pilot-wave dynamics*, PRE 2014.",
+           "Units of Eq. (3): time 1/omega, lengths V_0/omega; mu = log(rho)/pi, Im mu in (-1, 1]; "
+           "frequencies in units of the orbital frequency.", "",
+           "Verdicts: " + ", ".join(f"{v}: {n}" for v, n in counts.items()), "",
+           "| id | where | paper | paper value | toolkit value | verdict | detail |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append("| " + " | ".join(_md_cell(r[k]) for k in
+                                     ("id", "where", "paper", "paper_value", "toolkit_value", "verdict", "detail")) + " |")
+    out += ["", "Figures: " + ", ".join(f"[{n}](figures/{n})" for n in FIGURES), "",
+            "Equations: [equations.tex](equations.tex)" + (" ([pdf](equations.pdf))" if pdflatex_available() else ""), ""]
+    return "\n".join(out)
+
+
+def check_writable(out_dir: str) -> None:
+    """Raise OSError (one line) if out_dir cannot be created or written."""
+    target = os.path.abspath(out_dir)
+    if os.path.exists(target) and not os.path.isdir(target):
+        raise OSError(f"--out={out_dir!r}: exists and is not a directory")
+    parent = target
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        raise OSError(f"--out={out_dir!r}: {parent!r} is not a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OSError(f"--out={out_dir!r}: {parent!r} is not writable")
+    try:
+        probe = tempfile.mkdtemp(prefix=".rw-probe-", dir=parent)
+        os.rmdir(probe)
+    except OSError as err:
+        raise OSError(f"--out={out_dir!r}: cannot write there ({err.strerror})") from None
+
+
+def reproduce(out_dir: str, progress=None, with_pdf: bool = True) -> list[dict]:
+    check_writable(out_dir)
+    target = os.path.abspath(out_dir)
+    parent = os.path.dirname(target)
+    os.makedirs(parent, exist_ok=True)
+    say = progress or (lambda msg: None)
+    tmp = tempfile.mkdtemp(prefix=".rw-report-", dir=parent)
+    try:
+        rows = []
+        for c in ledger.load().values():
+            say(f"claim {c.id}")
+            rows.append(ledger.evaluate(c))
+        with open(os.path.join(tmp, "report.json"), "w") as f:
+            json.dump({"claims": [{k: r[k] for k in ("id", "where", "paper", "paper_value", "toolkit_value",
+                                                     "verdict", "detail")} for r in rows]}, f, indent=2)
+        with open(os.path.join(tmp, "report.md"), "w") as f:
+            f.write(markdown(rows))
+        say("equations.tex")
+        tex = os.path.join(tmp, "equations.tex")
+        with open(tex, "w") as f:
+            f.write(latex.document(registry.all_results()))
+        if with_pdf and pdflatex_available():
+            say("equations.pdf")
+            compile_pdf(tex)
+        fig_dir = os.path.join(tmp, "figures")
+        os.makedirs(fig_dir)
+        for name, fn in FIGURES.items():
+            say(f"figure {name}")
+            fn(fig_dir)
+        _move_into_place(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            shutil.rmtree(tmp, ignore_errors=True)
+    return rows
+
+
+def _move_into_place(tmp: str, target: str) -> None:
+    if not os.path.exists(target):
+        os.rename(tmp, target)
+        return
+    for root, _dirs, files in os.walk(tmp):
+        rel = os.path.relpath(root, tmp)
+        dest = os.path.join(target, rel) if rel != "." else target
+        os.makedirs(dest, exist_ok=True)
+        for fn in files:
+            os.replace(os.path.join(root, fn), os.path.join(dest, fn))
+
+
+def stderr_progress(msg: str) -> None:
+    print(f"[reproduce] {msg}", file=sys.stderr, flush=True)

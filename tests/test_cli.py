@@ -1,0 +1,115 @@
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+import sympy as sp
+
+from rayleigh_walker.derivations.cli import main
+from rayleigh_walker.derivations.report import compile_pdf
+
+from conftest import needs_pdflatex
+
+LABELS = {"rayleigh-dimensional", "rayleigh-dimensionless", "gamma-definition", "wave-force", "propulsion-force",
+          "gamma0", "free-speed", "energy-balance", "circular-orbit", "linearized-x", "linearized-y",
+          "floquet-matrix", "characteristic-polynomial"}
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", *args],
+                          capture_output=True, text=True, timeout=600)
+
+
+def test_derive_json_has_labels_and_rebuildable_sympy(capsys):
+    assert main(["derive", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    eqs = {e["label"]: e for e in data["equations"]}
+    assert LABELS <= set(eqs)
+    for e in eqs.values():
+        assert set(e) == {"label", "paper", "latex", "sympy"}
+    import sympy
+    rebuilt = eval(eqs["gamma0"]["sympy"], vars(sympy))   # our own srepr output, by design eval-able
+    Cs = sp.Symbol("C", positive=True)
+    assert rebuilt.rhs.has(Cs)
+
+
+def test_derive_steps_show_premise_steps_result_and_comparison(capsys):
+    assert main(["derive", "appendix", "--steps"]) == 0
+    out = capsys.readouterr().out
+    for word in ("premise:", "differentiate:", "series:", "collect:", "identify:", "result:", "paper:"):
+        assert word in out
+
+
+@needs_pdflatex
+def test_latex_document_compiles(tmp_path):
+    tex = tmp_path / "eq.tex"
+    assert main(["derive", "--latex", str(tex)]) == 0
+    pdf = compile_pdf(str(tex))
+    assert os.path.getsize(pdf) > 1000
+
+
+@pytest.mark.parametrize("args, word", [
+    (["floquet", "--gamma", "-1"], "gamma"),
+    (["floquet", "--gamma", "nan"], "gamma"),
+    (["floquet", "--gamma", "inf"], "gamma"),
+    (["floquet", "--gamma", "0"], "gamma"),
+    (["floquet", "--gamma", "__import__('os')"], "gamma"),
+    (["derive", "--frobnicate"], "frobnicate"),
+    (["derive", "nonsense"], "nonsense"),
+])
+def test_bad_input_is_one_line_exit_2(args, word):
+    res = run(*args)
+    assert res.returncode == 2
+    assert "Traceback" not in res.stderr
+    lines = [l for l in res.stderr.splitlines() if l.strip()]
+    assert len(lines) == 1 and word in lines[0]
+
+
+def test_unwritable_out_leaves_nothing(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    res = run("reproduce", "--out", str(blocker / "sub"))
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+    assert sorted(os.listdir(tmp_path)) == ["file"]
+
+
+def test_latex_into_missing_folder_is_refused(tmp_path):
+    res = run("derive", "--latex", str(tmp_path / "nope" / "eq.tex"))
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert not (tmp_path / "nope").exists()
+
+
+def test_floquet_json(capsys):
+    assert main(["floquet", "--gamma", "2", "500", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [r["gamma"] for r in data["results"]] == [2.0, 500.0]
+    r = data["results"][1]
+    assert {e["mode"] for e in r["exponents"]} == {"fast", "neutral", "slow+", "slow-"}
+    assert len(r["log_abs_multipliers"]) == 4
+    assert set(r["liouville"]) == {"log_det", "expected"}
+    assert main(["floquet", "--gamma", "2", "--method", "exact", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["results"][0]["method"] == "exact"
+
+
+@pytest.mark.slow
+def test_reproduce_writes_full_report(tmp_path):
+    out = tmp_path / "rep"
+    res = run("reproduce", "--out", str(out), "--quiet")
+    assert res.returncode == 0, res.stderr
+    rep = json.loads((out / "report.json").read_text())
+    ids = {c["id"] for c in rep["claims"]}
+    assert {"appendix-gamma0", "appendix-free-speed", "energy-balance", "circular-orbit-radius",
+            "linearized-equations", "floquet-matrix", "floquet-fs", "floquet-f0", "floquet-f1",
+            "floquet-stability", "gamma-m-linear"} <= ids
+    for c in rep["claims"]:
+        assert set(c) == {"id", "where", "paper", "paper_value", "toolkit_value", "verdict", "detail"}
+        assert c["verdict"] in ("reproduced", "partly reproduced", "not reproduced")
+    assert "| id |" in (out / "report.md").read_text()
+    assert (out / "equations.tex").exists()
+    assert (out / "figures" / "fig6cd_floquet_exponents.png").exists()
+    from rayleigh_walker.derivations.report import pdflatex_available
+    if pdflatex_available():
+        assert (out / "equations.pdf").exists()
+    assert [p for p in os.listdir(tmp_path) if p.startswith(".rw")] == []

@@ -1,0 +1,143 @@
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given, settings, strategies as st
+
+from rayleigh_walker.derivations.ledger_stability import jacobian_error, linear_vs_nonlinear, numeric_gamma_m
+from rayleigh_walker.numerics import monodromy as mono
+from rayleigh_walker.theory import floquet, linearization
+from rayleigh_walker.theory import symbols as S
+
+log_gamma = st.floats(min_value=-3, max_value=3, allow_nan=False)
+
+
+def test_matrix_matches_finite_difference_jacobian_along_orbit():
+    assert jacobian_error(Gamma=3.0) < 1e-6
+    assert jacobian_error(Gamma=40.0) < 1e-5
+
+
+def test_linearised_equations_match_paper_and_nonlinear_flow():
+    d = linearization.derive()
+    assert d["linearized-x"].comparison.agrees and d["linearized-y"].comparison.agrees
+    assert d["floquet-matrix"].comparison.agrees
+    assert linear_vs_nonlinear(Gamma=2.0) < 1e-4
+
+
+def test_paper_ansatz_closes_at_first_harmonic():
+    steps = floquet.derive()["characteristic-polynomial"].steps
+    proj = [s for s in steps if s.kind == "project"][0]
+    assert "k = [0, 1]" in proj.description
+    # in the (u, v) basis, each equation couples only v_k with u_{k+1}
+    for name, k, present in floquet.hill_couplings(2):
+        if len(present) == 2:
+            assert set(present) == ({f"U_{k}", f"W_{k - 1}"} if name == "u" else {f"U_{k + 1}", f"W_{k}"})
+
+
+def test_characteristic_polynomial_factorises_with_neutral_root():
+    Q = floquet.cubic_factor()
+    assert Q.as_expr() == sp.expand(S.lam**3 + 2 * S.Gamma * S.lam**2 + 4 * S.lam + 4 * S.Gamma)
+
+
+@settings(max_examples=30, deadline=None)
+@given(log_gamma)
+def test_cardano_roots_agree_with_numpy_roots(lg):
+    g = 10.0**lg
+    ex = mono.exact(g)
+    roots = np.roots([1, 2 * g, 4, 4 * g])
+    # mu = lambda + i for fast and slow-, mu = lambda - i for slow+ (wrapped into (-1, 1])
+    ours = np.array([ex["fast"] - 1j, ex["slow+"] + 1j, ex["slow-"] - 1j])
+    for r in roots:
+        assert np.min(np.abs(ours - r)) < 1e-9 * max(1, g)
+
+
+@pytest.mark.parametrize("g", [1e-3, 0.05, 0.5, 1.0, 3.0, 10.0, 25.5, 100.0, 400.0, 1000.0])
+def test_monodromy_matches_exact_exponents(g):
+    r = mono.monodromy(g)
+    for m, (re, im) in mono.relative_errors(r).items():
+        assert re < 1e-8 and im < 1e-8, (m, re, im)
+
+
+@pytest.mark.slow
+def test_monodromy_accuracy_over_the_whole_range():
+    for g in np.logspace(-3, 3, 64):
+        r = mono.monodromy(float(g))
+        worst = max(max(v) for v in mono.relative_errors(r).values())
+        assert worst < 1e-8, (g, worst)
+
+
+def test_fast_multiplier_far_below_double_underflow():
+    r = mono.monodromy(1000.0)
+    la = r.log_abs_multipliers["fast"]
+    assert la < -6000                                  # rho ~ exp(-2 pi Gamma) ~ 1e-2729
+    assert la == pytest.approx(np.pi * mono.exact(1000.0)["fast"].real, rel=1e-10)
+
+
+@settings(max_examples=12, deadline=None)
+@given(log_gamma)
+def test_liouville_identity(lg):
+    r = mono.monodromy(10.0**lg)
+    assert r.liouville_log_det == pytest.approx(r.liouville_expected, rel=1e-10, abs=1e-12)
+    assert r.liouville_expected == pytest.approx(-2 * np.pi * 10.0**lg)
+
+
+@settings(max_examples=12, deadline=None)
+@given(log_gamma)
+def test_exponents_come_in_conjugate_pairs_and_neutral_multiplier_is_minus_one(lg):
+    r = mono.monodromy(10.0**lg)
+    e = r.exponents
+    assert e["slow+"].real == pytest.approx(e["slow-"].real, rel=1e-9)
+    assert e["slow+"].imag == pytest.approx(-e["slow-"].imag, rel=1e-9)
+    rho0 = np.exp(np.pi * e["neutral"])
+    assert abs(rho0 - (-1)) < 1e-10
+
+
+def test_asymptotic_series_converge_to_exact_roots():
+    asym = floquet.asymptotics()
+    fm = floquet.lambdified_exponents("mpmath")
+    for regime, gs in (("large", (100, 1000)), ("small", (0.01, 0.001))):
+        errs = []
+        for g in gs:
+            with mpmath.workdps(50):
+                ex = fm(str(g), dps=50)   # a decimal string: the float 0.001 is not 1/1000
+                for m in ("fast", "slow+"):
+                    lam_ex = ex[m] - 1j if m == "fast" else ex[m] + 1j
+                    v = sp.N(asym[regime][m].subs(S.Gamma, sp.Rational(str(g))), 50)
+                    lam_as = mpmath.mpc(str(sp.re(v)), str(sp.im(v)))
+                    errs.append(float(abs(lam_ex - lam_as) / abs(lam_as)))
+        # the truncation error shrinks fast towards the limit
+        assert errs[2] < errs[0] and errs[3] < errs[1]
+        assert max(errs[2:]) < 1e-9
+
+
+def test_routh_hurwitz_holds_for_every_gamma():
+    conds, holds = floquet.routh_hurwitz()
+    assert holds
+
+
+def test_neutral_mode_is_the_phase_shift():
+    nm = floquet.neutral_mode()
+    assert nm["solves"] and nm["multiplier"] == -1
+
+
+def test_gamma_m_closed_form_against_monodromy_maximiser():
+    rate = floquet.convergence_rate()
+    assert rate["Gamma_m"] == 3 * sp.sqrt(2) / 4 and rate["is_max"]
+    assert numeric_gamma_m() == pytest.approx(float(rate["Gamma_m"]), rel=1e-5)
+
+
+def test_exponent_lambdas_numpy_and_mpmath_agree():
+    g = np.array([0.01, 1.0, 25.5, 300.0])
+    npv = floquet.lambdified_exponents()(g)
+    for i, gi in enumerate(g):
+        mpv = floquet.lambdified_exponents("mpmath")(gi)
+        for m in floquet.MODES:
+            assert abs(npv[m][i] - complex(mpv[m])) < 1e-9 * max(1, gi)
+
+
+def test_sweep_keeps_modes_continuous():
+    gam = np.logspace(-1, 2, 12)
+    sw = mono.sweep(gam)
+    # slow+ keeps the positive imaginary part and the fast mode the most negative real part
+    assert np.all(sw["exponents"]["slow+"].imag > 0)
+    assert np.all(sw["exponents"]["fast"].real < sw["exponents"]["slow+"].real)
