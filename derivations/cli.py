@@ -81,7 +81,65 @@ def build_parser() -> Parser:
     f.add_argument("--method", choices=["exact", "monodromy"], default="monodromy",
                    help="exact roots or structured monodromy (default)")
     f.add_argument("--json", action="store_true", help="print JSON")
+
+    def initial_args(sp_):
+        sp_.add_argument("--gamma", type=_positive("gamma"), required=True, metavar="G", help="Gamma = 1/(omega T_V) > 0")
+        sp_.add_argument("--initial", type=_real("initial"), nargs=4, required=True, metavar=("X", "Y", "VX", "VY"),
+                         help="initial position (units V_0/omega) and velocity (units V_0)")
+        sp_.add_argument("--t-max", type=_positive("t-max"), required=True, metavar="T",
+                         help="duration, in units of 1/omega (one orbit is 2 pi)")
+        sp_.add_argument("--rtol", type=_positive("rtol"), default=1e-10, help="DOP853 relative tolerance (default 1e-10)")
+    tr = sub.add_parser("transient", help="integrate Eq. (3) from an initial condition",
+                        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=CONVENTIONS,
+                        description="Integrate the dimensionless Rayleigh oscillator Eq. (3) with DOP853 (dense "
+                                    "output) and report the approach to the circle r = 1, |v| = 1.")
+    initial_args(tr)
+    tr.add_argument("--samples", type=_count("samples"), default=1001, help="output samples (default 1001)")
+    tr.add_argument("--json", action="store_true", help="print JSON with the sampled trajectory")
+    tr.add_argument("--csv", metavar="FILE", help="write t,x,y,vx,vy,r,v,E as CSV")
+    spc = sub.add_parser("spectrum", help="tones of x(t) in a transient (matrix pencil)",
+                         formatter_class=argparse.RawDescriptionHelpFormatter, epilog=CONVENTIONS,
+                         description="Integrate Eq. (3), sample x(t) uniformly (dt = 0.05) on [t-min, t-max] and "
+                                     "estimate its damped tones with the matrix pencil method; each tone is matched "
+                                     "to the harmonic-balance families (rayleigh-walker tones) or marked unidentified.")
+    initial_args(spc)
+    spc.add_argument("--t-min", type=_real("t-min"), default=0.0, help="start of the analysis window (default 0)")
+    spc.add_argument("--order", type=_count("order"), default=3, help="harmonic-balance order of the predictions (default 3)")
+    spc.add_argument("--json", action="store_true", help='print {"tones": [{"frequency", "decay", "amplitude", '
+                                                          '"phase", "identified_as"}]}')
+    tn = sub.add_parser("tones", help="frequencies and decay rates of x(t) from the harmonic balance",
+                        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=CONVENTIONS,
+                        description="Tones of x(t) about the circle predicted by the expansion to order eps^N: "
+                                    "combinations of the linear exponents.")
+    tn.add_argument("--gamma", type=_positive("gamma"), required=True, metavar="G", help="Gamma > 0")
+    tn.add_argument("--order", type=_count("order"), default=3, metavar="N", help="expansion order N >= 1 (default 3)")
+    tn.add_argument("--json", action="store_true", help='print {"tones": [{"frequency", "decay", "order", "origin"}]}')
     return p
+
+
+def _real(name):
+    from rayleigh_walker.theory.validation import ParameterError, parse_number
+
+    def conv(text):
+        try:
+            return parse_number(name, text)
+        except ParameterError as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+    conv.__name__ = name
+    return conv
+
+
+def _count(name, lo=1, hi=10**7):
+    def conv(text):
+        try:
+            v = int(text, 10)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name}={text!r}: not a whole number; allowed: {lo}..{hi}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{name}={v}: allowed: {lo}..{hi}")
+        return v
+    conv.__name__ = name
+    return conv
 
 
 def _equations(name):
@@ -153,7 +211,87 @@ def cmd_floquet(args) -> int:
     return 0
 
 
-COMMANDS = {"derive": cmd_derive, "reproduce": cmd_reproduce, "floquet": cmd_floquet}
+def _integrate(args, t_eval=None):
+    from rayleigh_walker.numerics import ode
+    x, y, vx, vy = args.initial
+    return ode.integrate(args.gamma, (x, vx, y, vy), args.t_max, t_eval=t_eval, rtol=args.rtol,
+                         atol=args.rtol * 1e-2)
+
+
+def cmd_transient(args) -> int:
+    import numpy as np
+    if args.csv:
+        folder = os.path.dirname(os.path.abspath(args.csv))
+        if not os.path.isdir(folder):
+            raise OSError(f"--csv={args.csv!r}: folder {folder!r} does not exist")
+    tr = _integrate(args)
+    t = np.linspace(0, args.t_max, args.samples)
+    s = tr.sol(t)
+    r, v = np.hypot(s[0], s[2]), np.hypot(s[1], s[3])
+    E = 0.5 * (r**2 + v**2)
+    if args.csv:
+        rows = ["t,x,y,vx,vy,r,v,E"] + [",".join(f"{c:.12g}" for c in row)
+                                         for row in zip(t, s[0], s[2], s[1], s[3], r, v, E)]
+        _atomic_write(args.csv, "\n".join(rows) + "\n")
+    summary = {"gamma": args.gamma, "initial": list(args.initial), "t_max": args.t_max, "rtol": tr.rtol,
+               "atol": tr.atol, "method": tr.method, "units": tr.units,
+               "final": {"r": float(r[-1]), "v": float(v[-1]), "E": float(E[-1])}}
+    if args.json:
+        summary["samples"] = {"t": t.tolist(), "x": s[0].tolist(), "y": s[2].tolist(), "vx": s[1].tolist(),
+                              "vy": s[3].tolist()}
+        print(json.dumps(summary))
+    else:
+        print(f"Gamma = {args.gamma:g}, t in [0, {args.t_max:g}] (1/omega), DOP853 rtol {tr.rtol:g}: "
+              f"final r = {r[-1]:.10f}, |v| = {v[-1]:.10f}, E = {E[-1]:.10f}" + (f"; CSV in {args.csv}" if args.csv else ""))
+    return 0
+
+
+def predicted_tones(gamma: float, order: int) -> list[dict]:
+    from rayleigh_walker.theory import tones
+    return tones.lambdified_tones(order)(gamma)
+
+
+def cmd_spectrum(args) -> int:
+    import numpy as np
+    from rayleigh_walker.numerics import identify, spectral
+    from rayleigh_walker.theory.validation import ParameterError
+    if not 0 <= args.t_min < args.t_max:
+        raise ParameterError(f"t-min={args.t_min:g}: allowed: 0 <= t-min < t-max = {args.t_max:g}")
+    dt = 0.05
+    n = int(round((args.t_max - args.t_min) / dt)) + 1
+    if n < 64:
+        raise ParameterError(f"t-max={args.t_max:g}: window too short for a spectrum; allowed: t-max - t-min >= 3.2")
+    t = np.linspace(args.t_min, args.t_max, n)
+    tr = _integrate(args)
+    x = tr.sol(t)[0]
+    found = spectral.estimate_tones(t, x)
+    ids = identify.identify(found, predicted_tones(args.gamma, args.order))
+    if args.json:
+        print(json.dumps({"gamma": args.gamma, "window": [args.t_min, args.t_max], "dt": float(t[1] - t[0]),
+                          "tones": [i.as_json() for i in ids]}, indent=2))
+    else:
+        print(f"x(t) tones, Gamma = {args.gamma:g}, window [{args.t_min:g}, {args.t_max:g}]:")
+        for i in ids:
+            print(f"  f = {i.frequency:.8f} +- {i.frequency_err:.1e}  decay = {i.decay:+.6e}  a = {i.amplitude:.3e}  "
+                  f"-> {i.identified_as or 'unidentified'}")
+    return 0
+
+
+def cmd_tones(args) -> int:
+    rows = predicted_tones(args.gamma, args.order)
+    if args.json:
+        print(json.dumps({"gamma": args.gamma, "order": args.order,
+                          "tones": [{"frequency": float(r["frequency"]), "decay": float(r["decay"]),
+                                     "order": int(r["order"]), "origin": r["origin"]} for r in rows]}, indent=2))
+    else:
+        print(f"tones of x(t) about the circle, Gamma = {args.gamma:g}, to order {args.order}:")
+        for r in rows:
+            print(f"  order {r['order']}  {r['origin']:24s} f = {float(r['frequency']):.8f}  decay = {float(r['decay']):.6e}")
+    return 0
+
+
+COMMANDS = {"derive": cmd_derive, "reproduce": cmd_reproduce, "floquet": cmd_floquet, "transient": cmd_transient,
+            "spectrum": cmd_spectrum, "tones": cmd_tones}
 
 
 def main(argv=None) -> int:
