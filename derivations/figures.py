@@ -120,3 +120,85 @@ def fig_rate(folder, **_):
     ax.set_ylabel("T_R/T_c = 2 pi x slowest rate")
     ax.legend(fontsize=8)
     return _save(fig, folder, "linear_convergence_rate.png")
+
+
+# ---- transients (issue: transients, convergence and spectra) --------------------------------
+
+@figure("fig2b_trajectory.png")
+def fig2b(folder, **_):
+    """Fig. 2(b): release from the edge at Gamma = 25.5, trajectory in the plane with the attractor."""
+    from rayleigh_walker.numerics import transients as T
+    tr = T.release_from_edge(25.5, t_max=40 * np.pi)
+    t = np.linspace(0, tr.t[-1], 6000)
+    s = tr.sol(t)
+    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    ax.plot(s[0], s[2], lw=0.8, label="Eq. (3), Gamma = 25.5")
+    th = np.linspace(0, 2 * np.pi, 200)
+    ax.plot(np.cos(th), np.sin(th), "r--", lw=1, label="attractor r = 1")
+    ax.plot(s[0][0], s[2][0], "ko")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (V_0/omega)")
+    ax.set_ylabel("y (V_0/omega)")
+    ax.set_title("Fig. 2(b): release from r = 2, 60 deg from radial")
+    ax.legend(fontsize=8, loc="upper right")
+    return _save(fig, folder, "fig2b_trajectory.png")
+
+
+@figure("fig3_radius_transients.png")
+def fig3(folder, **_):
+    """Fig. 3(b,c): radius after the abrupt switches between R_1 = 0.4 mm and R_2 = 4.8 mm."""
+    from rayleigh_walker.numerics import transients as T
+    from .ledger_transients import fig3 as cases
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for ax, key, title in zip(axes, ("to_R1", "to_R2"), ("(b) to R_1 = 0.4 mm", "(c) to R_2 = 4.8 mm")):
+        c = cases()[key]
+        t = np.linspace(0, min(c.trajectory.t[-1], c.experimental_duration), 8000)
+        s = c.trajectory.sol(t)
+        r = np.hypot(s[0], s[2])
+        ta, ra = T.orbit_average((t, r))
+        ax.plot(t, r, lw=0.5, color="0.5", label="r(t)")
+        ax.plot(ta, ra, "k", lw=1.2, label="orbit-averaged r")
+        ax.axhline(1, color="r", lw=0.8)
+        ax.set_yscale("log")
+        ax.set_xlabel("t (1/omega)")
+        ax.set_ylabel("r (V_0/omega)")
+        ax.set_title(f"{title}, Gamma = {c.Gamma:.3f} (10 s)", fontsize=10)
+        ax.legend(fontsize=8)
+    return _save(fig, folder, "fig3_radius_transients.png")
+
+
+@figure("fig4_convergence_rate.png")
+def fig4(folder, **_):
+    """Fig. 4: T_R/T_c against R/V_0 = Gamma T_V (T_V = 0.14 s): fitted transients and the linear rate."""
+    from .ledger_transients import fig4_sweep
+    s, best = fig4_sweep()
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    ax.plot(s["R_over_V0"], s["T_R_over_T_c"], "o", mfc="none", label="fits of r(t) (switch from r = 1.3)")
+    ax.plot(s["R_over_V0"], s["T_R_over_T_c_linear"], "-", label="linear: 2 pi b(Gamma)")
+    ax.axvline(best.Gamma * s["T_V"], color="k", ls="--", lw=0.8, label=f"fastest: Gamma = {best.Gamma:.3f}")
+    ax.axvline(0.25, color="gray", ls=":", label="paper: 1/omega_m = 0.25 s (Gamma_m = 1.75)")
+    ax.set_xscale("log")
+    ax.set_xlabel("R/V_0 = 1/omega (s), T_V = 0.14 s")
+    ax.set_ylabel("T_R/T_c")
+    ax.legend(fontsize=7)
+    return _save(fig, folder, "fig4_convergence_rate.png")
+
+
+@figure("fig5bc_energy_paths.png")
+def fig5bc(folder, **_):
+    """Fig. 5(b,c): E against v^2 and the trajectories, Gamma = 70 and Gamma = 0.1."""
+    from rayleigh_walker.numerics import transients as T
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    for g, style in ((70.0, "k-"), (0.1, "b--")):
+        p = T.energy_path(g)
+        a.plot(p.v2, p.E, style, lw=0.8, label=f"Gamma = {g:g}")
+        b.plot(p.x, p.y, style, lw=0.5, label=f"Gamma = {g:g}")
+    a.plot([1], [1], "ro")
+    a.set_xlabel("v^2")
+    a.set_ylabel("E")
+    a.set_title("(b) energy paths, end at (1, 1)")
+    a.legend(fontsize=8)
+    b.set_aspect("equal")
+    b.set_title("(c) trajectories")
+    b.legend(fontsize=8)
+    return _save(fig, folder, "fig5bc_energy_paths.png")
