@@ -51,7 +51,7 @@ def build_parser() -> Parser:
                epilog=CONVENTIONS)
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
-    names = ["model", "appendix", "energy", "orbits", "linearization", "floquet"]
+    names = ["model", "appendix", "energy", "orbits", "linearization", "floquet", "tones"]
     d = sub.add_parser("derive", help="print or export the derived equations",
                        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=CONVENTIONS,
                        description="Derive the paper's equations with SymPy. NAME selects one derivation "
@@ -247,8 +247,9 @@ def cmd_transient(args) -> int:
 
 
 def predicted_tones(gamma: float, order: int) -> list[dict]:
+    """Harmonic-balance tones of x(t), without the rotation repeats (a lower-order tone times a_0)."""
     from rayleigh_walker.theory import tones
-    return tones.lambdified_tones(order)(gamma)
+    return [r for r in tones.lambdified_tones(order)(gamma) if not r["rotation"]]
 
 
 def cmd_spectrum(args) -> int:

@@ -202,3 +202,33 @@ def fig5bc(folder, **_):
     b.set_title("(c) trajectories")
     b.legend(fontsize=8)
     return _save(fig, folder, "fig5bc_energy_paths.png")
+
+
+@figure("fig6ab_spectrum.png")
+def fig6ab(folder, **_):
+    """Fig. 6(a,b): amplitude and phase spectra of x(t), release from r = 2 at Gamma = 25.5 (Hann window on
+    [0, 600], zero-padded x8), with the paper's and the toolkit's predicted frequencies marked."""
+    from scipy.ndimage import uniform_filter1d
+
+    from rayleigh_walker.theory import tones
+    from .ledger_spectra import GAMMA_EXP, large_transient_spectrum
+    spec = large_transient_spectrum(GAMMA_EXP, 2.0)
+    w = tones.paper_comparison(GAMMA_EXP)["families"][1] - 1.0
+    paper = {"f_1^-": np.sqrt(2) - 1, "f_0": 1.0, "f_1^+": 1 + np.sqrt(2), "f_2^+": 2 + np.sqrt(3), "f_3^+": 5.0}
+    toolkit = {"w-1": w - 1, "1+w": 1 + w, "2w-1": 2 * w - 1, "1+2w": 1 + 2 * w, "3w-1": 3 * w - 1, "1+3w": 1 + 3 * w}
+    m = spec.frequency < 6.0
+    fig, (a, b) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    a.semilogy(spec.frequency[m], spec.amplitude[m], "k", lw=0.7)
+    b.plot(spec.frequency[m], spec.phase[m], color="0.7", lw=0.4)
+    b.plot(spec.frequency[m], uniform_filter1d(spec.phase[m], 25), "k", lw=0.8)
+    for ax in (a, b):
+        for f in paper.values():
+            ax.axvline(f, color="b", ls="--", lw=0.8)
+        for f in toolkit.values():
+            ax.axvline(f, color="r", ls=":", lw=1.0)
+    a.set_ylabel("|x(f)|")
+    a.set_title(f"x(t), release from r = 2 at Gamma = {GAMMA_EXP}; dashed blue: paper (n + sqrt(n+1)), "
+                "dotted red: toolkit (1 + n w)", fontsize=9)
+    b.set_ylabel("phase (rad), smoothed in black")
+    b.set_xlabel("f / f_0 (orbital angular frequency = 1)")
+    return _save(fig, folder, "fig6ab_spectrum.png")

@@ -102,13 +102,16 @@ def test_reproduce_writes_full_report(tmp_path):
     ids = {c["id"] for c in rep["claims"]}
     assert {"appendix-gamma0", "appendix-free-speed", "energy-balance", "circular-orbit-radius",
             "linearized-equations", "floquet-matrix", "floquet-fs", "floquet-f0", "floquet-f1",
-            "floquet-stability", "gamma-m-linear"} <= ids
+            "floquet-stability", "gamma-m-linear", "gamma-m-transient", "transient-regimes",
+            "fn-plus-2", "fn-plus-3"} <= ids
     for c in rep["claims"]:
         assert set(c) == {"id", "where", "paper", "paper_value", "toolkit_value", "verdict", "detail"}
         assert c["verdict"] in ("reproduced", "partly reproduced", "not reproduced")
     assert "| id |" in (out / "report.md").read_text()
     assert (out / "equations.tex").exists()
-    assert (out / "figures" / "fig6cd_floquet_exponents.png").exists()
+    for fig in ("fig6cd_floquet_exponents.png", "fig2b_trajectory.png", "fig3_radius_transients.png",
+                "fig4_convergence_rate.png", "fig5bc_energy_paths.png", "fig6ab_spectrum.png"):
+        assert (out / "figures" / fig).exists()
     from rayleigh_walker.derivations.report import pdflatex_available
     if pdflatex_available():
         assert (out / "equations.pdf").exists()

@@ -13,6 +13,7 @@ DERIVATIONS = {
     "orbits": "orbits",
     "linearization": "linearization",
     "floquet": "floquet",
+    "tones": "tones",
 }
 
 

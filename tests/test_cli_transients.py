@@ -1,0 +1,70 @@
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from rayleigh_walker.derivations.cli import main
+from rayleigh_walker.theory import floquet
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", *args],
+                          capture_output=True, text=True, timeout=600)
+
+
+def test_transient_json_and_csv(tmp_path, capsys):
+    csv = tmp_path / "tr.csv"
+    assert main(["transient", "--gamma", "2", "--initial", "1.5", "0", "0", "0.8", "--t-max", "60", "--json",
+                 "--samples", "301", "--csv", str(csv)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["rtol"] == 1e-10 and data["method"] == "DOP853"
+    assert len(data["samples"]["t"]) == 301
+    assert abs(data["final"]["r"] - 1) < 1e-4 and abs(data["final"]["v"] - 1) < 1e-4
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "t,x,y,vx,vy,r,v,E" and len(lines) == 302
+
+
+def test_tones_json_contains_derived_families(capsys):
+    assert main(["tones", "--gamma", "25.5", "--order", "3", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["tones"]
+    assert all(set(r) == {"frequency", "decay", "order", "origin"} for r in rows)
+    w = floquet.x_frequencies()(25.5)["slow+"] - 1
+    by_origin = {r["origin"]: r for r in rows}
+    assert by_origin["2*lambda_+"]["frequency"] == pytest.approx(1 + 2 * w, rel=1e-12)
+    assert by_origin["3*lambda_+"]["order"] == 3
+    assert all(r["frequency"] >= 0 for r in rows)
+
+
+def test_spectrum_identifies_linear_tones_in_a_small_transient(capsys):
+    assert main(["spectrum", "--gamma", "5", "--initial", "1.05", "0", "0", "1", "--t-max", "120", "--json"]) == 0
+    tones = json.loads(capsys.readouterr().out)["tones"]
+    assert all({"frequency", "decay", "amplitude", "phase", "identified_as"} <= set(t) for t in tones)
+    ids = {t["identified_as"] for t in tones}
+    assert {"lambda_+", "lambda_-"} <= ids
+    fplus = [t for t in tones if t["identified_as"] == "lambda_+"][0]
+    assert fplus["frequency"] == pytest.approx(floquet.x_frequencies()(5.0)["slow+"], rel=1e-6)
+
+
+@pytest.mark.parametrize("args, word", [
+    (["transient", "--gamma", "2", "--initial", "1", "0", "nan", "1", "--t-max", "5"], "initial"),
+    (["transient", "--gamma", "2", "--initial", "1", "0", "0", "--t-max", "5"], "initial"),
+    (["transient", "--gamma", "2", "--initial", "1", "0", "0", "1", "--t-max", "-5"], "t-max"),
+    (["transient", "--gamma", "2", "--initial", "1", "0", "0", "1", "--t-max", "5", "--samples", "1.5"], "samples"),
+    (["spectrum", "--gamma", "-2", "--initial", "1", "0", "0", "1", "--t-max", "50"], "gamma"),
+    (["spectrum", "--gamma", "2", "--initial", "1", "0", "0", "1", "--t-max", "1"], "t-max"),
+    (["tones", "--gamma", "2", "--order", "0"], "order"),
+    (["tones", "--gamma", "x1", "--order", "2"], "gamma"),
+])
+def test_bad_transient_input_is_one_line_exit_2(args, word):
+    res = run(*args)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    lines = [l for l in res.stderr.splitlines() if l.strip()]
+    assert len(lines) == 1 and word in lines[0]
+
+
+def test_csv_into_missing_folder_leaves_nothing(tmp_path):
+    res = run("transient", "--gamma", "2", "--initial", "1", "0", "0", "1", "--t-max", "5",
+              "--csv", str(tmp_path / "no" / "x.csv"))
+    assert res.returncode == 2 and not (tmp_path / "no").exists()
