@@ -24,6 +24,17 @@ def test_linearised_equations_match_paper_and_nonlinear_flow():
     assert linear_vs_nonlinear(Gamma=2.0) < 1e-4
 
 
+def test_first_order_coefficient_equals_series_coefficient():
+    """_first_order takes d/d eps at 0; sympy's series machinery must give the same eps^1 term."""
+    from rayleigh_walker.theory.model import derive as derive_model, x, y
+    eq3 = derive_model()["rayleigh-dimensionless"].equation
+    tau = S.tau
+    sub = {x(tau): sp.cos(tau) + S.eps * linearization.x1(tau), y(tau): sp.sin(tau) + S.eps * linearization.y1(tau)}
+    res = (eq3.lhs - eq3.rhs).subs(sub).doit()
+    by_series = res.applyfunc(lambda e: sp.expand(sp.series(e, S.eps, 0, 2).removeO().coeff(S.eps, 1)))
+    assert (by_series - linearization._first_order(eq3)).applyfunc(sp.expand) == sp.zeros(2, 1)
+
+
 def test_paper_ansatz_closes_at_first_harmonic():
     steps = floquet.derive()["characteristic-polynomial"].steps
     proj = [s for s in steps if s.kind == "project"][0]

@@ -154,7 +154,8 @@ def _check_roots(roots, samples=(sp.Rational(1, 1000), sp.Rational(1, 3), 1, 7, 
     worst = 0
     for g in samples:
         for r in roots:
-            val = sp.N(Q.subs(lam, r).subs(G, g), 50)
+            root = sp.N(r.subs(G, g), 50)                  # evaluate the closed form first, then Q
+            val = sp.N(Q.subs({lam: root, G: g}), 50)
             worst = max(worst, abs(complex(val)) / max(1.0, float(g)) ** 3)
     return worst
 

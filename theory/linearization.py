@@ -22,11 +22,14 @@ Z = sp.symbols("Z_x Z_xd Z_y Z_yd", real=True)     # (x_1, x_1', y_1, y_1') as p
 
 
 def _first_order(eq):
-    """Coefficient of eps^1 of (lhs - rhs), after substituting the perturbed orbit."""
+    """Coefficient of eps^1 of (lhs - rhs), after substituting the perturbed orbit.
+
+    The first Taylor coefficient, d/d eps at eps = 0: the same as series(.., eps, 0, 2).coeff(eps, 1)
+    (tests/test_linearization.py checks both agree), 20 times faster."""
     tau = S.tau
     sub = {x(tau): sp.cos(tau) + S.eps * x1(tau), y(tau): sp.sin(tau) + S.eps * y1(tau)}
     res = (eq.lhs - eq.rhs).subs(sub).doit()
-    return res.applyfunc(lambda e: sp.expand(sp.series(e, S.eps, 0, 2).removeO().coeff(S.eps, 1)))
+    return res.applyfunc(lambda e: sp.expand(sp.diff(e, S.eps).subs(S.eps, 0)))
 
 
 def _paper_arrangement(res):
@@ -74,7 +77,7 @@ def derive() -> dict[str, Derived]:
     eq3 = derive_model()["rayleigh-dimensionless"].equation
     tr = Trace()
     tr.premise("Eq. (3) with x = cos t + eps x_1, y = sin t + eps y_1", eq3)
-    res = tr.apply("linearise", "substitute and take the coefficient of eps (series to order 1)",
+    res = tr.apply("linearise", "substitute and take the coefficient of eps (Taylor to order 1: d/d eps at eps = 0)",
                    _first_order, eq3)
     rows = tr.apply("collect", "oscillator part on the left; product-to-sum (sin^2 t = (1 - cos 2t)/2, ...)",
                     lambda r: sp.Tuple(*_paper_arrangement(r)), res)

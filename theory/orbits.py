@@ -13,6 +13,7 @@ import sympy as sp
 
 from . import symbols as S
 from .derived import Derived, Trace, compare
+from .trig import reduce_sin_powers
 from .model import derive as derive_model, x, y
 
 a, w, psi = sp.symbols("a w psi", positive=True)
@@ -21,12 +22,16 @@ r_sym = sp.Symbol("r", positive=True)
 R_sym = sp.Symbol("R", positive=True)
 
 
+phase = sp.Symbol("phi")                # w t + psi
+
+
 def _residual(s_val):
+    """Residual of Eq. (3) on the trial circle, written in the phase phi = w t + psi."""
     tau = S.tau
     eq3 = derive_model()["rayleigh-dimensionless"].equation
     trial = {x(tau): a * sp.cos(w * tau + psi), y(tau): s_val * a * sp.sin(w * tau + psi)}
     res = (eq3.lhs - eq3.rhs).subs(trial).doit()
-    return res.applyfunc(lambda e: sp.expand(sp.trigsimp(sp.expand(e))))
+    return res.applyfunc(lambda e: reduce_sin_powers(e.subs(tau, (phase - psi) / w), phase))
 
 
 @lru_cache(maxsize=None)
@@ -36,14 +41,14 @@ def derive() -> dict[str, Derived]:
                sp.Tuple(a * sp.cos(w * S.tau + psi), s * a * sp.sin(w * S.tau + psi)))
     sols_by_sense = {}
     for sense in (1, -1):
-        res = tr.record("substitute", f"residual of Eq. (3), sense s = {sense:+d}", _residual(sense))
+        res = tr.record("substitute", f"residual of Eq. (3) in the phase phi = w t + psi (sin^2 = 1 - cos^2), sense s = {sense:+d}", _residual(sense))
         # the residual is A cos(w t + psi) + B sin(w t + psi) in each row: both coefficients vanish
         eqs = []
         for row in res:
-            ph = sp.Symbol("phi")
-            rr = sp.expand(sp.expand_trig(row.subs(w * S.tau + psi, ph)).subs(S.tau, (ph - psi) / w))
-            rr = sp.expand(sp.trigsimp(rr))
-            eqs += [sp.expand(rr.coeff(sp.cos(ph))), sp.expand(rr.coeff(sp.sin(ph)))]
+            c, sn = sp.expand(row.coeff(sp.cos(phase))), sp.expand(row.coeff(sp.sin(phase)))
+            if sp.expand(row - c * sp.cos(phase) - sn * sp.sin(phase)) != 0:
+                raise RuntimeError(f"residual is not A cos(phi) + B sin(phi): {row}")
+            eqs += [c, sn]
         eqs = [e for e in {sp.factor(e) for e in eqs} if e != 0]
         tr.record("collect", f"coefficients of cos and sin of the phase (s = {sense:+d}) must vanish",
                   sp.Tuple(*eqs))

@@ -46,6 +46,7 @@ from . import symbols as S
 from .derived import Comparison, Derived, Trace, is_zero
 from .floquet import asymptotics, cardano, cubic_factor
 from .model import derive as derive_model, x, y
+from .trig import reduce_sin_powers
 
 G, tau, eps = S.Gamma, S.tau, S.eps
 lam = S.lam
@@ -338,7 +339,8 @@ def symbolic_check(n: int = 2):
     and the numeric recursion: the numeric verdicts are those of the symbolic expressions."""
     sym = expansion(n)[n]
     keys = [m for m in sorted(sym) if m[0] == 0]
-    fn = sp.lambdify((G, l_f, l_p, l_m), [sym[m][2] for m in keys] + [sym[m][3] for m in keys], modules="mpmath")
+    fn = sp.lambdify((G, l_f, l_p, l_m), [sym[m][2] for m in keys] + [sym[m][3] for m in keys], modules="mpmath",
+                     cse=True)
     worst = mpmath.mpf(0)
     with mpmath.workdps(DPS):
         for g in GAMMA_TESTS:
@@ -472,18 +474,11 @@ def family_limits(N: int = 3):
 # Part 2: the Gamma -> oo reduced dynamics
 # =================================================================================================
 
-def _trig_reduce(e, th_):
-    """Expand a polynomial in sin th, cos th and reduce with sin^2 = 1 - cos^2."""
-    e = sp.expand(e)
-    return sp.expand(e.replace(lambda q: q.is_Pow and q.base == sp.sin(th_) and q.exp.is_Integer and q.exp >= 2,
-                               lambda q: sp.sin(th_) ** (q.exp % 2) * (1 - sp.cos(th_) ** 2) ** (q.exp // 2)))
-
-
 def _taylor(expr, var, n):
     """Taylor polynomial of expr about var = 0 to degree n (derivatives, no series machinery)."""
     out, d = sp.Integer(0), expr
     for k in range(n + 1):
-        out += sp.simplify(d.subs(var, 0)) / math.factorial(k) * var**k
+        out += sp.expand(d.subs(var, 0)) / math.factorial(k) * var**k
         d = sp.diff(d, var)
     return sp.expand(out)
 
@@ -501,8 +496,8 @@ def reduced_dynamics():
     sub = {x(t).diff(t): v(t) * sp.cos(th(t)), y(t).diff(t): v(t) * sp.sin(th(t))}
     acc = [sp.diff(v(t) * sp.cos(th(t)), t), sp.diff(v(t) * sp.sin(th(t)), t)]
     resid = [acc[i] - eq3.rhs[i].subs(sub) for i in range(2)]
-    tang = _trig_reduce(resid[0] * sp.cos(th(t)) + resid[1] * sp.sin(th(t)), th(t))
-    norm = _trig_reduce(-resid[0] * sp.sin(th(t)) + resid[1] * sp.cos(th(t)), th(t))
+    tang = reduce_sin_powers(resid[0] * sp.cos(th(t)) + resid[1] * sp.sin(th(t)), th(t))
+    norm = reduce_sin_powers(-resid[0] * sp.sin(th(t)) + resid[1] * sp.cos(th(t)), th(t))
     tr.record("project", "x' = v cos th, y' = v sin th in Eq. (3); tangential and normal components", sp.Tuple(
         sp.Eq(tang, 0), sp.Eq(norm, 0)))
     jet = {v(t).diff(t): V_, th(t).diff(t): TH_}
@@ -527,12 +522,12 @@ def reduced_dynamics():
     dr2 = ddt(r2 / 2)
     tr.record("differentiate", "d(r^2/2)/dt = x cos th + y sin th, so dL/dt = L d(r^2/2)/dt", dr2)
     inv = L * sp.exp(-r2 / 2)
-    d_inv = _trig_reduce(sp.expand(ddt(inv) * sp.exp(r2 / 2)), T_)
+    d_inv = reduce_sin_powers(sp.expand(ddt(inv) * sp.exp(r2 / 2)), T_)
     tr.record("check", "e^{r^2/2} d/dt [L e^{-r^2/2}] along the flow", d_inv)
     if d_inv != 0:
         raise RuntimeError("L e^{-r^2/2} is not conserved")
     # 3. radial equation: (r r')^2 + L^2 = r^2 |v|^2
-    ident = _trig_reduce(dr2**2 + L**2 - r2, T_)     # r r' = x cos th + y sin th
+    ident = reduce_sin_powers(dr2**2 + L**2 - r2, T_)     # r r' = x cos th + y sin th
     tr.record("check", "(r r')^2 + L^2 - r^2 (Lagrange identity with |v| = 1)", ident)
     if ident != 0:
         raise RuntimeError("radial identity fails")
@@ -703,11 +698,12 @@ def derive(N: int = 3) -> dict[str, Derived]:
     out[rf.label] = rf
     op = operator()
     cls = classify(N)
-    sol = expansion(N)
+    sol = expansion(2)      # symbolic order 2 (the display below and symbolic_check); orders >= 3 numeric
     base = Trace(list(tr0.steps))
     base.record("linearise", "order eps: M(s) (A, B) = 0 for (w_1, wb_1) = (A, B) e^{st}; M(s) =", op["M"])
     base.record("identify", f"det M(s) = ({sp.sstr(op['ratio'])}) s Q(s), Q of floquet: exponents 0, lambda_f, "
-                "lambda_+, lambda_-", sp.factor(op["det"]))
+                "lambda_+, lambda_-",
+                sp.Mul(op["ratio"], s_sym, cubic_factor().as_expr().subs(lam, s_sym), evaluate=False))
     base.record("solve", "eigenvectors (1, v(lambda)), v = -M_00/M_01", sp.Tuple(
         *[sp.Eq(sp.Symbol(f"v_{nm}"), eigen_ratio(lk)) for nm, lk in zip(MODE_NAMES, MODE_LAMBDAS)]))
     for n in range(1, N + 1):
@@ -718,7 +714,7 @@ def derive(N: int = 3) -> dict[str, Derived]:
                       f"{len(keys)} combinations m = (m_0, m_f, m_+, m_-)", sp.Integer(len(keys)))
             ex = (0, 0, n, 0)
             tr.record("collect", f"e.g. the forcing of a_+^{n} e^{{{n} lambda_+ t}} (w row)",
-                      sp.factor(sol[n][ex][0]) if n == 2 else sp.Symbol(f"F_{n}lambda_+"))
+                      sp.factor(sol[2][ex][0]) if n == 2 else sp.Symbol(f"F_{n}lambda_+"))
         zero_forced = [m for m in keys if not cls[n][m]["A_nonzero"]]
         present = [m for m in keys if cls[n][m]["present"]]
         res_worst = max(float(cls[n][m]["residual"][g]) for m in keys for g in GAMMA_TESTS)
