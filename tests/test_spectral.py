@@ -1,5 +1,4 @@
 """Tests for rayleigh_walker.numerics.spectral (FFT spectrum and matrix pencil)."""
-import time
 
 import numpy as np
 import pytest
@@ -89,12 +88,15 @@ def test_noisy_main_tones_recovered_and_uncertainty_is_honest(seed):
     assert dominant.frequency_err < 1e-4
 
 
-def test_large_input_is_decimated_and_fast():
+def test_large_input_is_decimated():
+    """100 000 samples with max_samples = 2000: the estimator works on every 50th sample (the same
+    tones as the decimated series given directly) and still resolves the tones to 1e-8. Speed is
+    the benchmarks' business, not a test's."""
     t = 0.01 * np.arange(100_000)
     x = synth(t, [(1.0, 0.0, 1.0, 0.2), (2.414, 0.01, 0.5, 0.0)])
-    start = time.perf_counter()
     tones = estimate_tones(t, x, max_samples=2000)
-    assert time.perf_counter() - start < 3.0
+    direct = estimate_tones(t[::50], x[::50], max_samples=2000)
+    assert [(a.frequency, a.decay) for a in tones] == [(b.frequency, b.decay) for b in direct]
     assert abs(match(tones, 2.414).frequency - 2.414) < 1e-8
     assert abs(match(tones, 2.414).decay - 0.01) < 1e-8
 
