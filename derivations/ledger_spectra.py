@@ -16,9 +16,7 @@ PAPER_ERR = 0.02                       # the paper's quoted uncertainty on f_2^+
 DT = 0.05
 
 
-def predicted(gamma: float, order: int = 3) -> list[dict]:
-    """Harmonic-balance tones without the rotation repeats (same tone, amplitude x a_0)."""
-    return [r for r in tones.lambdified_tones(order)(gamma) if not r["rotation"]]
+predicted = identify.predicted_tones
 
 
 PENCIL_ORDER = 40      # fixed for every Gamma and n: the automatic order drops tones below ~1e-6 of the orbit
@@ -72,11 +70,14 @@ def _fn_plus(n: int):
     verdict = "not reproduced" if off > PAPER_ERR and check.passed else ("reproduced" if off <= PAPER_ERR else
                                                                          "partly reproduced")
     mtxt = "; ".join(f"Gamma = {g:g}: {f:.6f} +- {e:.1e} (derived {fg:.6f})" for g, (f, e, fg) in meas.items())
-    reason = (f"harmonic balance to order 3: the order-{n} tone of the slow pair is {origin} -> f = 1 + {n} w(Gamma) = "
-              f"{fam:.4f} at Gamma = 25.5 (-> 1 + {n} sqrt 2 = {1 + n * np.sqrt(2):.4f}), {off:.3f} from the paper's "
+    form = tones.family_form(3)[0][n - 1]                              # f = |1 + Im(n lambda_+)| = 1 + n omega
+    limit = tones.family_limits(3)[(0, n, 0)]["large"]["frequency_limit"]  # Gamma -> oo
+    om_A = tones.lindstedt()["Omega_A"]
+    reason = (f"harmonic balance to order 3: the order-{n} tone of the slow pair is {origin} -> f = {form} = "
+              f"{fam:.4f} at Gamma = 25.5 (-> {limit} = {float(limit):.4f}), {off:.3f} from the paper's "
               f"{paper:.3f} (quoted +- {PAPER_ERR}); measured in small transients: {mtxt}. Large transients (release "
               f"from r = 2, 3; Hann FFT peak in units of the final orbit frequency): {large[2.0]:.3f}, {large[3.0]:.3f} "
-              f"- the peak moves with amplitude (constant-speed limit: Omega_r = sqrt 2 (1 - A^2/6); at A = 0.3 it sits "
+              f"- the peak moves with amplitude (constant-speed limit: Omega_r = {om_A}; at A = 0.3 it sits "
               f"at {red['by_orbit'][n]:.3f} in orbit units, {red['by_f0'][n]:.3f} in units of <phi'>), so a measured "
               f"3.73 or 5.0 fixes an amplitude, not the law n + sqrt(n + 1)")
     return Outcome(fam, verdict, reason, check)

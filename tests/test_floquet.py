@@ -36,9 +36,10 @@ def test_first_order_coefficient_equals_series_coefficient():
 
 
 def test_paper_ansatz_closes_at_first_harmonic():
-    steps = floquet.derive()["characteristic-polynomial"].steps
-    proj = [s for s in steps if s.kind == "project"][0]
-    assert "k = [0, 1]" in proj.description
+    # the residual of the paper's ansatz in Eq. (5) holds only the harmonics E^0 and E^1 (E = e^{2it})
+    px, py = floquet.residual_harmonics(*floquet._paper_ansatz())
+    present = sorted({deg - 4 for P in (px, py) for (deg,), c in P.terms() if sp.expand(c) != 0})
+    assert present == [0, 1]
     # in the (u, v) basis, each equation couples only v_k with u_{k+1}
     for name, k, present in floquet.hill_couplings(2):
         if len(present) == 2:

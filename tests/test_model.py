@@ -22,9 +22,17 @@ def test_dimensionless_equation_matches_printed_eq3():
     assert model.derive()["rayleigh-dimensionless"].comparison.agrees
 
 
-def test_dimensional_equation_is_dimensionally_consistent():
-    steps = model.derive()["rayleigh-dimensional"].steps
-    assert any(s.kind == "check" and "length" in s.description for s in steps)
+def test_dimensional_equation_is_dimensionally_consistent_and_the_check_can_fail():
+    from rayleigh_walker.theory.dimensions import is_consistent
+    prem = model.dimensional_premise()
+    ok, why = is_consistent(prem, model.DIMS)
+    assert ok and "length" in why
+    # the same equation with omega instead of omega^2 in the spring term must be refused
+    broken = sp.Eq(prem.lhs, prem.rhs.subs(S.omega**2, S.omega), evaluate=False)
+    assert not is_consistent(broken, model.DIMS)[0]
+    # and a friction term without 1/T_V
+    broken = sp.Eq(prem.lhs, prem.rhs.subs(S.T_V, 1), evaluate=False)
+    assert not is_consistent(broken, model.DIMS)[0]
 
 
 def test_parameters_round_trip_and_paper_defaults():

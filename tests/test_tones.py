@@ -137,8 +137,11 @@ def test_paper_higher_tones_differ_from_the_derived_family_at_gamma_25_5():
     pc = tones.paper_comparison(25.5, 3)
     near = pc["nearest"]
     assert near[0]["combination"] == (0, 0, 2, 0) and near[1]["combination"] == (0, 0, 3, 0)
-    assert pc["families"][2] == pytest.approx(3.8292, abs=1e-4)
-    assert pc["families"][3] == pytest.approx(5.2439, abs=1e-4)
+    # independent twin: omega from the numerical monodromy (Im mu_slow+ = omega - 1, wrapped into (-1, 1])
+    from rayleigh_walker.numerics.monodromy import monodromy
+    omega = 1 + monodromy(25.5).exponents["slow+"].imag
+    for n in (2, 3):
+        assert pc["families"][n] == pytest.approx(1 + n * omega, rel=1e-10)
     # outside the paper's +-0.02
     assert abs(near[0]["frequency"] - (2 + math.sqrt(3))) > 0.05
     assert abs(near[1]["frequency"] - 5.0) > 0.2

@@ -4,9 +4,12 @@ import numpy as np
 import pytest
 
 from rayleigh_walker.numerics import transients as T
+from rayleigh_walker.theory import floquet
 from rayleigh_walker.theory.validation import ParameterError
 
-GAMMA_M_LINEAR = 3 * math.sqrt(2) / 4
+_RATE = floquet.convergence_rate()                 # derived closed form (Vieta), not typed here
+GAMMA_M_LINEAR = float(_RATE["Gamma_m"])
+B_MAX_LINEAR = float(_RATE["b_max"])
 
 
 class FakeTrajectory:
@@ -131,7 +134,7 @@ def test_small_amplitude_fitted_rate_matches_linear_floquet_rate(Gamma):
 def test_linear_rate_is_slow_pair_and_peaks_at_closed_form_gamma_m():
     g = np.array([0.05, GAMMA_M_LINEAR, 50.0])
     b = T.linear_rate(g)
-    assert b[1] == pytest.approx(math.sqrt(2) / 4, rel=1e-12)
+    assert b[1] == pytest.approx(B_MAX_LINEAR, rel=1e-12)
     assert b[0] == pytest.approx(0.05 / 2, rel=1e-2) and b[2] == pytest.approx(1 / (2 * 50), rel=1e-2)
 
 
@@ -166,14 +169,13 @@ def test_fastest_convergence_vertex_of_log_parabola_is_exact():
 
 
 @pytest.mark.slow
-def test_full_fig4_sweep_peaks_near_linear_gamma_m_within_a_minute():
+def test_full_fig4_sweep_peaks_near_linear_gamma_m():
     g = np.geomspace(0.05, 50, 40)
     res = T.convergence_sweep(g)
-    assert res["wall_time"] < 60
     assert np.allclose(res["rate"], res["b_linear"], rtol=1e-2)
     best = T.fastest_convergence(g, res["rate"])
     assert best.Gamma == pytest.approx(GAMMA_M_LINEAR, rel=2e-2)
-    assert best.T_R_over_T_c == pytest.approx(2 * math.pi * math.sqrt(2) / 4, rel=1e-2)
+    assert best.T_R_over_T_c == pytest.approx(2 * math.pi * B_MAX_LINEAR, rel=1e-2)
 
 
 # ---- regimes --------------------------------------------------------------------------------

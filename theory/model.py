@@ -35,14 +35,19 @@ def dimensional_premise() -> sp.Eq:
     return sp.Eq(lhs, rhs, evaluate=False)
 
 
+#: the paper's scalings: lengths in V_0/omega, times in 1/omega
+LENGTH_SCALE = S.V_0 / S.omega
+TIME_SCALE = 1 / S.omega
+
+
 def _scale(eq: sp.Eq) -> sp.Eq:
     """Substitute X(t) = (V_0/omega) x(omega t), Y likewise, then t = tau/omega."""
     t, tau = S.t, S.tau
     xi = sp.Dummy("xi")
-    rep = {X: sp.Lambda(xi, S.V_0 / S.omega * x(S.omega * xi)),
-           Y: sp.Lambda(xi, S.V_0 / S.omega * y(S.omega * xi))}
-    lhs = eq.lhs.subs(rep).doit().subs(t, tau / S.omega).doit()
-    rhs = eq.rhs.subs(rep).doit().subs(t, tau / S.omega).doit()
+    rep = {X: sp.Lambda(xi, LENGTH_SCALE * x(xi / TIME_SCALE)),
+           Y: sp.Lambda(xi, LENGTH_SCALE * y(xi / TIME_SCALE))}
+    lhs = eq.lhs.subs(rep).doit().subs(t, tau * TIME_SCALE).doit()
+    rhs = eq.rhs.subs(rep).doit().subs(t, tau * TIME_SCALE).doit()
     return sp.Eq(lhs, rhs, evaluate=False)
 
 
@@ -79,13 +84,14 @@ def derive() -> dict[str, Derived]:
                         tuple(tr2.steps),
                         compare(gamma_eq, sp.Eq(S.Gamma, 1 / (S.omega * S.T_V))),
                         premises=("rayleigh-dimensional",))
-    g_rhs = sp.Matrix([-x(tau) + S.Gamma * xd * (1 - (xd**2 + yd**2)),
-                       -y(tau) + S.Gamma * yd * (1 - (xd**2 + yd**2))])
-    dimless = sp.Eq(reduced.lhs, g_rhs, evaluate=False)
-    residual = (reduced.rhs - g_rhs.subs(S.Gamma, coeff)).applyfunc(sp.expand)
-    if residual != sp.zeros(2, 1):
-        raise RuntimeError(f"reduced equation is not of Rayleigh form: residual {residual}")
-    tr2.record("substitute", "write c as Gamma", dimless)
+    (T_V_of_Gamma,) = sp.solve(gamma_eq, S.T_V)
+    dim_rhs = reduced.rhs.subs(S.T_V, T_V_of_Gamma).applyfunc(
+        lambda e: sp.collect(sp.expand(e), S.Gamma, sp.factor))
+    dimless = tr2.record("substitute", f"T_V = {sp.sstr(T_V_of_Gamma)} (the definition of Gamma), collect Gamma",
+                         sp.Eq(reduced.lhs, dim_rhs, evaluate=False))
+    if dimless.has(S.omega, S.V_0, S.T_V):
+        raise RuntimeError(f"Eq. (3) still holds a dimensional parameter: {dimless}")
+    # the paper's printed Eq. (3), typed only as the comparison target
     paper3 = sp.Eq(sp.Matrix([x(tau).diff(tau, 2), y(tau).diff(tau, 2)]),
                    sp.Matrix([-x(tau) + S.Gamma * xd * (1 - (xd**2 + yd**2)),
                               -y(tau) + S.Gamma * yd * (1 - (xd**2 + yd**2))]), evaluate=False)

@@ -14,7 +14,7 @@ import sympy as sp
 from . import symbols as S
 from .derived import Derived, Trace, compare
 from .trig import reduce_sin_powers
-from .model import derive as derive_model, x, y
+from .model import LENGTH_SCALE, derive as derive_model, x, y
 
 a, w, psi = sp.symbols("a w psi", positive=True)
 s = sp.Symbol("s", real=True)          # sense of rotation, +1 anticlockwise, -1 clockwise
@@ -55,15 +55,18 @@ def derive() -> dict[str, Derived]:
         sol = sp.solve(eqs, [a, w], dict=True)
         tr.record("solve", f"positive solutions for (a, w), s = {sense:+d}", sp.Tuple(*[sp.Tuple(d[a], d[w]) for d in sol]))
         sols_by_sense[sense] = sol
-    if any(sol != [{a: 1, w: 1}] for sol in sols_by_sense.values()):
+    if any(len(sol) != 1 for sol in sols_by_sense.values()) or sols_by_sense[1] != sols_by_sense[-1]:
         raise RuntimeError(f"unexpected circular orbits: {sols_by_sense}")
-    v_circle = sp.sqrt(sum(c.diff(S.tau) ** 2 for c in (sp.cos(S.tau + psi), sp.sin(S.tau + psi))))
+    (sol,) = sols_by_sense[1]
+    v_circle = sp.sqrt(sum(c.diff(S.tau) ** 2 for c in (sol[a] * sp.cos(sol[w] * S.tau + psi),
+                                                        sol[a] * sp.sin(sol[w] * S.tau + psi))))
     speed = sp.simplify(v_circle)
-    tr.record("identify", "both senses: a = 1, w = 1; speed |v| = a w", speed)
-    orbit_eq = sp.Eq(r_sym, 1)
-    # physical radius: r = 1 in units of V_0/omega
-    R_phys = sp.Eq(R_sym, orbit_eq.rhs * S.V_0 / S.omega)
-    tr.record("substitute", "lengths in units of V_0/omega: R = r V_0/omega", R_phys)
+    tr.record("identify", f"both senses: a = {sol[a]}, w = {sol[w]}; speed |v| = a w", speed)
+    orbit_eq = sp.Eq(r_sym, sol[a])
+    # physical radius: the model's length scale (V_0/omega) times the dimensionless radius a
+    R_phys = sp.Eq(R_sym, orbit_eq.rhs * LENGTH_SCALE)
+    tr.record("substitute", f"lengths in units of {sp.sstr(LENGTH_SCALE)} (the scaling of Eq. (3)): R = a V_0/omega",
+              R_phys)
     orbit = tr.done("circular-orbit", "Sec. II B and III C, r = 1, v = +-1; R = V_0/omega", R_phys,
                     compare(R_phys, sp.Eq(R_sym, S.V_0 / S.omega)), ("rayleigh-dimensionless",))
     return {"circular-orbit": orbit}

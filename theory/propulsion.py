@@ -113,8 +113,13 @@ def derive() -> dict[str, Derived]:
     prop_eq = sp.Eq(S.F_p, target)
     if not is_zero(target.subs(S.V_0, sol[S.V_0]).subs(S.gamma_0, sol[S.gamma_0]) - Fp):
         raise RuntimeError("identified Rayleigh form does not reproduce the expanded force")
+    # the comparison: the expanded force (base parameters) against the printed Rayleigh form at the
+    # identified gamma_0, V_0
+    printed_at_sol = sp.Eq(S.F_p, target.subs(S.V_0, sol[S.V_0]).subs(S.gamma_0, sol[S.gamma_0]))
     prop = Derived("propulsion-force", "Appendix and Eq. (1), F_p = gamma_0 V (1 - V^2/V_0^2)", prop_eq,
-                   tuple(tr2.steps), compare(prop_eq, sp.Eq(S.F_p, target), "same Rayleigh form"),
+                   tuple(tr2.steps), compare(sp.Eq(S.F_p, Fp), printed_at_sol,
+                                             "-mu_0 V + cubic F_wave equals the printed Rayleigh form with "
+                                             "the identified gamma_0 and V_0"),
                    ("wave-force",))
     g0_eq = sp.Eq(S.gamma_0, sol[S.gamma_0])
     gamma0 = Derived("gamma0", "Appendix, gamma_0 = k_F T_F C h_0/2 - mu_0", g0_eq, tuple(tr2.steps),

@@ -44,7 +44,7 @@ from sympy.simplify.fu import TR8
 
 from . import symbols as S
 from .derived import Comparison, Derived, Trace, is_zero
-from .floquet import asymptotics, cardano, cubic_factor
+from .floquet import asymptotics, cardano, cubic_factor, precision_for
 from .model import derive as derive_model, x, y
 from .trig import reduce_sin_powers
 
@@ -361,6 +361,22 @@ def _root_exprs():
     return (sp.Integer(0), c["fast"], c["slow+"], c["slow-"])
 
 
+@lru_cache(maxsize=None)
+def family_form(N: int = 3):
+    """Frequency and decay of the families (0, 0, n, 0), n = 1..N, with lambda_+- = -b +- i omega.
+
+    Returns (frequencies, decays, omega, b): from s = n lambda_+ and the rule f = |1 + Im s|,
+    d = -Re s of tone_exprs, with omega, b > 0 symbols."""
+    om, b = sp.symbols("omega b", positive=True)
+    sub = {l_p: -b + sp.I * om, l_m: -b - sp.I * om}
+    fs, ds = [], []
+    for n in range(1, N + 1):
+        s = exponent((0, 0, n, 0)).subs(sub)
+        fs.append(sp.Abs(1 + sp.im(s)))
+        ds.append(sp.expand(-sp.re(s)))
+    return tuple(fs), tuple(ds), om, b
+
+
 def tone_exprs(m):
     """(frequency, decay) of the combination m as SymPy expressions in Gamma (exact roots)."""
     s = sp.Add(*[mk * rk for mk, rk in zip(m, _root_exprs())])
@@ -418,10 +434,12 @@ def lambdified_tones(N: int = 3, backend: str = "numpy"):
 
     def f(g):
         if backend == "mpmath":
-            lams = [mpmath.mpc(v) for v in roots(mpmath.mpf(g))]
+            with mpmath.workdps(max(mpmath.mp.dps, precision_for(g))):
+                lams = [mpmath.mpc(v) for v in roots(mpmath.mpf(g))]
+                vals = fns(*lams)
         else:
             lams = [complex(v) for v in roots(complex(g))]
-        vals = fns(*lams)
+            vals = fns(*lams)
         out = []
         for r, (fr, de) in zip(rows, vals):
             if backend == "numpy":
@@ -752,22 +770,26 @@ def derive(N: int = 3) -> dict[str, Derived]:
                   f", d ~ {sp.sstr(li['large']['decay_leading'])}; Gamma -> 0 f -> "
                   f"{sp.sstr(li['small']['frequency_limit'])}, d ~ {sp.sstr(li['small']['decay_leading'])}",
                   sp.Tuple(li["large"]["frequency_limit"], li["small"]["frequency_limit"]))
-    om = sp.Symbol("omega")
-    tr.record("identify", "omega(Gamma) = Im lambda_+ (Cardano), b(Gamma) = -Re lambda_+; family n lambda_+: "
-              "f = 1 + n omega, d = n b", sp.Eq(om, sp.im(_root_exprs()[2], evaluate=False)))
-    eqn = sp.Eq(sp.MatrixSymbol("f_n", N, 1), sp.Matrix([1 + n * om for n in range(1, N + 1)]), evaluate=False)
+    fam_f, fam_d, om, b = family_form(N)
+    tr.record("identify", "lambda_+- = -b +- i omega, omega(Gamma) = Im lambda_+ (Cardano), b = -Re lambda_+; "
+              "the combination (0, 0, n, 0) gives f = |1 + Im(n lambda_+)|, d = -Re(n lambda_+)",
+              sp.Tuple(sp.Eq(om, sp.im(_root_exprs()[2], evaluate=False)), sp.Tuple(*fam_f), sp.Tuple(*fam_d)))
+    eqn = sp.Eq(sp.MatrixSymbol("f_n", N, 1), sp.Matrix(fam_f), evaluate=False)
     paper_fn = sp.Matrix([n + sp.sqrt(n + 1) for n in range(1, N + 1)])
     inf = sp.Matrix([lim[(0, n, 0)]["large"]["frequency_limit"] for n in range(1, N + 1)])
+    same_n = [n for n in range(1, N + 1) if sp.simplify(inf[n - 1] - paper_fn[n - 1]) == 0]
     pc = paper_comparison(25.5, N)
     fam25 = pc["families"]
     near = "; ".join(f"nearest to {t['paper']:.3f}: {t['origin']} at {t['frequency']:.4f}" for t in pc["nearest"])
-    detail = ("derived f_n = 1 + n omega(Gamma) -> 1 + n sqrt 2 = " + ", ".join(f"{float(v):.4f}" for v in inf)
+    detail = ("derived f_n = " + sp.sstr(sp.Tuple(*fam_f)) + " -> " + ", ".join(sp.sstr(v) for v in inf) + " = "
+              + ", ".join(f"{float(v):.4f}" for v in inf)
               + "; printed n + sqrt(n+1) = " + ", ".join(f"{float(v):.4f}" for v in paper_fn)
               + "; at Gamma = 25.5: " + ", ".join(f"{v:.4f}" for v in fam25.values())
-              + f" (agree at n = 1 only); {near}")
+              + f" (limits agree at n = {same_n if same_n else 'none'}); {near}")
     tr.record("compare", detail, inf)
     summ = tr.done("tones-order-n", "Sec. III D: f_n^+ = n + sqrt(n + 1), n = 2, 3 (Fig. 6(b))", eqn,
-                   Comparison(sp.Eq(sp.MatrixSymbol("f_n", N, 1), paper_fn, evaluate=False), False, detail),
+                   Comparison(sp.Eq(sp.MatrixSymbol("f_n", N, 1), paper_fn, evaluate=False),
+                              len(same_n) == N, detail),
                    premises=tuple(f"tones-order-{n}" for n in range(1, N + 1)))
     out[summ.label] = summ
     # reduced dynamics
@@ -777,12 +799,17 @@ def derive(N: int = 3) -> dict[str, Derived]:
                         sp.Eq(red["invariant"], K_sym), premises=("rayleigh-dimensionless",))
     out[d_inv.label] = d_inv
     Om = sp.Symbol("Omega_r")
+    om_0 = red["Omega_A"].subs(A_sym, 0)
+    paper_om = sp.sqrt(2)                            # the paper's 2 pi f_1^+ - 1 = sqrt 2
+    w_inf = sp.limit(sp.im(asymptotics()["large"]["slow+"]), G, sp.oo)
+    ok = sp.simplify(om_0 - paper_om) == 0 and sp.simplify(om_0 - w_inf) == 0
     d_om = tr_om.done("reduced-radial-frequency",
                       "beyond the paper: radial frequency of the reduced dynamics, r+ = 1 + A; "
                       "Sec. III D 2 pi f_1^+ = 1 + sqrt 2", sp.Eq(Om, red["Omega_A"]),
-                      Comparison(sp.Eq(Om, sp.sqrt(2)), True,
-                                 "A -> 0: Omega_r = sqrt 2 = 2 pi f_1^+ - 1 of the paper (and lim Im lambda_+ of "
-                                 "floquet); finite A lowers it: Omega_r = sqrt 2 (1 - A^2/6)"),
+                      Comparison(sp.Eq(Om, paper_om), ok,
+                                 f"A -> 0: Omega_r = {sp.sstr(om_0)}; the paper's 2 pi f_1^+ - 1 = sqrt 2; "
+                                 f"lim Im lambda_+ of floquet = {sp.sstr(w_inf)}; finite A: Omega_r = "
+                                 f"{sp.sstr(sp.factor(red['Omega_A']))}"),
                       ("reduced-dynamics-invariant", "floquet-asymptotic"))
     out[d_om.label] = d_om
     return out
