@@ -1,7 +1,8 @@
 """The `rayleigh-walker` command.
 
-Errors are one line on stderr and exit status 2; no user-typed string is ever sympified or
-evaluated (numbers are parsed with float() only).
+Bad input is one line on stderr and exit status 2; a failure of the computation itself (solver,
+overflow) is one line and status 1. No user-typed string is ever sympified or evaluated (numbers
+are parsed with float() only).
 """
 from __future__ import annotations
 
@@ -32,16 +33,25 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
-def _positive(name):
+def _number(name, **checks):
+    """argparse type: a finite number parsed with float() only, checked by finite_real(**checks)."""
     from rayleigh_walker.theory.validation import ParameterError, parse_number
 
     def conv(text):
         try:
-            return parse_number(name, text, positive=True)
+            return parse_number(name, text, **checks)
         except ParameterError as err:
             raise argparse.ArgumentTypeError(str(err)) from None
     conv.__name__ = name
     return conv
+
+
+def _positive(name):
+    return _number(name, positive=True)
+
+
+def _real(name):
+    return _number(name)
 
 
 def build_parser() -> Parser:
@@ -77,24 +87,30 @@ def build_parser() -> Parser:
                                    "(mu ~ +-(sqrt 2 - 1) i - 1/(2 Gamma)). 'exact' evaluates the derived roots; "
                                    "'monodromy' integrates dU/dt = A(t) U over one period pi.")
     f.add_argument("--gamma", type=_positive("gamma"), nargs="+", required=True, metavar="G",
-                   help="Gamma = 1/(omega T_V) > 0, one or more")
+                   help=f"Gamma = 1/(omega T_V) > 0, one or more (monodromy: {GAMMA_MONODROMY[0]:g} to "
+                        f"{GAMMA_MONODROMY[1]:g}; exact: any positive double)")
     f.add_argument("--method", choices=["exact", "monodromy"], default="monodromy",
                    help="exact roots or structured monodromy (default)")
     f.add_argument("--json", action="store_true", help="print JSON")
 
     def initial_args(sp_):
-        sp_.add_argument("--gamma", type=_positive("gamma"), required=True, metavar="G", help="Gamma = 1/(omega T_V) > 0")
-        sp_.add_argument("--initial", type=_real("initial"), nargs=4, required=True, metavar=("X", "Y", "VX", "VY"),
-                         help="initial position (units V_0/omega) and velocity (units V_0)")
+        sp_.add_argument("--gamma", type=_positive("gamma"), required=True, metavar="G",
+                         help=f"Gamma = 1/(omega T_V), 0 < G <= {GAMMA_ODE_MAX:g}")
+        sp_.add_argument("--initial", type=_bounded("initial", -INITIAL_MAX, INITIAL_MAX), nargs=4, required=True,
+                         metavar=("X", "Y", "VX", "VY"),
+                         help=f"initial position (units V_0/omega) and velocity (units V_0), each within "
+                              f"+-{INITIAL_MAX:g}")
         sp_.add_argument("--t-max", type=_positive("t-max"), required=True, metavar="T",
-                         help="duration, in units of 1/omega (one orbit is 2 pi)")
-        sp_.add_argument("--rtol", type=_positive("rtol"), default=1e-10, help="DOP853 relative tolerance (default 1e-10)")
+                         help=f"duration, in units of 1/omega (one orbit is 2 pi); G * T <= {GAMMA_T_MAX:g}")
+        sp_.add_argument("--rtol", type=_bounded("rtol", *RTOL), default=1e-10,
+                         help=f"DOP853 relative tolerance, {RTOL[0]:g} to {RTOL[1]:g} (default 1e-10; atol = rtol/100)")
     tr = sub.add_parser("transient", help="integrate Eq. (3) from an initial condition",
                         formatter_class=argparse.RawDescriptionHelpFormatter, epilog=CONVENTIONS,
                         description="Integrate the dimensionless Rayleigh oscillator Eq. (3) with DOP853 (dense "
                                     "output) and report the approach to the circle r = 1, |v| = 1.")
     initial_args(tr)
-    tr.add_argument("--samples", type=_count("samples"), default=1001, help="output samples (default 1001)")
+    tr.add_argument("--samples", type=_count("samples", lo=2, hi=10**6), default=1001,
+                    help="output samples, 2 to 10^6, evenly spaced on [0, T] (default 1001)")
     tr.add_argument("--json", action="store_true", help="print JSON with the sampled trajectory")
     tr.add_argument("--csv", metavar="FILE", help="write t,x,y,vx,vy,r,v,E as CSV")
     spc = sub.add_parser("spectrum", help="tones of x(t) in a transient (matrix pencil)",
@@ -104,7 +120,8 @@ def build_parser() -> Parser:
                                      "to the harmonic-balance families (rayleigh-walker tones) or marked unidentified.")
     initial_args(spc)
     spc.add_argument("--t-min", type=_real("t-min"), default=0.0, help="start of the analysis window (default 0)")
-    spc.add_argument("--order", type=_count("order"), default=3, help="harmonic-balance order of the predictions (default 3)")
+    spc.add_argument("--order", type=_count("order", hi=ORDER_MAX), default=3,
+                     help=f"harmonic-balance order of the predictions, 1 to {ORDER_MAX} (default 3)")
     spc.add_argument("--json", action="store_true", help='print {"tones": [{"frequency", "decay", "amplitude", '
                                                           '"phase", "identified_as"}]}')
     tn = sub.add_parser("tones", help="frequencies and decay rates of x(t) from the harmonic balance",
@@ -112,19 +129,35 @@ def build_parser() -> Parser:
                         description="Tones of x(t) about the circle predicted by the expansion to order eps^N: "
                                     "combinations of the linear exponents.")
     tn.add_argument("--gamma", type=_positive("gamma"), required=True, metavar="G", help="Gamma > 0")
-    tn.add_argument("--order", type=_count("order"), default=3, metavar="N", help="expansion order N >= 1 (default 3)")
+    tn.add_argument("--order", type=_count("order", hi=ORDER_MAX), default=3, metavar="N",
+                    help=f"expansion order, 1 <= N <= {ORDER_MAX} (default 3)")
     tn.add_argument("--json", action="store_true", help='print {"tones": [{"frequency", "decay", "order", "origin"}]}')
     return p
 
 
-def _real(name):
+#: ranges the commands are validated for (beyond them the cost or the double-precision arithmetic fails)
+GAMMA_MONODROMY = (1e-6, 1e4)     # monodromy: cost grows like Gamma (intervals of length ~1/Gamma)
+GAMMA_ODE_MAX = 1e4               # transient/spectrum: explicit DOP853, steps ~ 1/Gamma
+GAMMA_T_MAX = 1e6                 # transient/spectrum: Gamma * t-max (the number of steps)
+RTOL = (1e-13, 1e-3)
+INITIAL_MAX = 1e3                 # |x|, |y|, |vx|, |vy| in units of V_0/omega and V_0
+SPECTRUM_WINDOW_MAX = 1e4         # t-max - t-min; the pencil decimates to 2000 samples anyway
+ORDER_MAX = 6                     # harmonic-balance order: order 6 takes ~10 s, order 12 minutes
+
+
+def _bounded(name, lo, hi, why=""):
+    """A finite number in [lo, hi] (lo > 0 means strictly positive below too)."""
     from rayleigh_walker.theory.validation import ParameterError, parse_number
+    allowed = f"{lo:g} <= {name} <= {hi:g}" + (f" ({why})" if why else "")
 
     def conv(text):
         try:
-            return parse_number(name, text)
-        except ParameterError as err:
-            raise argparse.ArgumentTypeError(str(err)) from None
+            v = parse_number(name, text)
+        except ParameterError:
+            raise argparse.ArgumentTypeError(f"{name}={text!r}: not a finite number; allowed: {allowed}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{name}={text}: allowed: {allowed}")
+        return v
     conv.__name__ = name
     return conv
 
@@ -198,6 +231,13 @@ def cmd_reproduce(args) -> int:
 
 def cmd_floquet(args) -> int:
     from rayleigh_walker.numerics import monodromy as mono
+    from rayleigh_walker.theory.validation import ParameterError
+    if args.method == "monodromy":
+        lo, hi = GAMMA_MONODROMY
+        for g in args.gamma:
+            if not lo <= g <= hi:
+                raise ParameterError(f"gamma={g:g}: allowed with --method monodromy: {lo:g} <= gamma <= {hi:g} "
+                                     "(the cost grows like gamma); --method exact takes any gamma > 0")
     fn = mono.monodromy if args.method == "monodromy" else mono.exact_result
     results = [fn(g).as_json() for g in args.gamma]
     if args.json:
@@ -211,8 +251,18 @@ def cmd_floquet(args) -> int:
     return 0
 
 
+def _check_ode_args(args):
+    from rayleigh_walker.theory.validation import ParameterError
+    if args.gamma > GAMMA_ODE_MAX:
+        raise ParameterError(f"gamma={args.gamma:g}: allowed: 0 < gamma <= {GAMMA_ODE_MAX:g} (explicit solver)")
+    if args.gamma * args.t_max > GAMMA_T_MAX:
+        raise ParameterError(f"t-max={args.t_max:g}: allowed with gamma={args.gamma:g}: t-max <= "
+                             f"{GAMMA_T_MAX / args.gamma:g} (gamma * t-max <= {GAMMA_T_MAX:g}, the solver's steps)")
+
+
 def _integrate(args, t_eval=None):
     from rayleigh_walker.numerics import ode
+    _check_ode_args(args)
     x, y, vx, vy = args.initial
     return ode.integrate(args.gamma, (x, vx, y, vy), args.t_max, t_eval=t_eval, rtol=args.rtol,
                          atol=args.rtol * 1e-2)
@@ -222,6 +272,8 @@ def cmd_transient(args) -> int:
     import numpy as np
     if args.csv:
         folder = os.path.dirname(os.path.abspath(args.csv))
+        if args.csv.endswith(os.sep) or os.path.isdir(args.csv):
+            raise OSError(f"--csv={args.csv!r}: is a folder; allowed: a file path")
         if not os.path.isdir(folder):
             raise OSError(f"--csv={args.csv!r}: folder {folder!r} does not exist")
     tr = _integrate(args)
@@ -246,18 +298,16 @@ def cmd_transient(args) -> int:
     return 0
 
 
-def predicted_tones(gamma: float, order: int) -> list[dict]:
-    """Harmonic-balance tones of x(t), without the rotation repeats (a lower-order tone times a_0)."""
-    from rayleigh_walker.theory import tones
-    return [r for r in tones.lambdified_tones(order)(gamma) if not r["rotation"]]
-
-
 def cmd_spectrum(args) -> int:
     import numpy as np
     from rayleigh_walker.numerics import identify, spectral
     from rayleigh_walker.theory.validation import ParameterError
     if not 0 <= args.t_min < args.t_max:
         raise ParameterError(f"t-min={args.t_min:g}: allowed: 0 <= t-min < t-max = {args.t_max:g}")
+    if args.t_max - args.t_min > SPECTRUM_WINDOW_MAX:
+        raise ParameterError(f"t-max={args.t_max:g}: allowed: t-max - t-min <= {SPECTRUM_WINDOW_MAX:g} "
+                             "(the pencil uses at most 2000 samples of the window)")
+    _check_ode_args(args)
     dt = 0.05
     n = int(round((args.t_max - args.t_min) / dt)) + 1
     if n < 64:
@@ -266,19 +316,20 @@ def cmd_spectrum(args) -> int:
     tr = _integrate(args)
     x = tr.sol(t)[0]
     found = spectral.estimate_tones(t, x)
-    ids = identify.identify(found, predicted_tones(args.gamma, args.order))
+    ids = identify.identify(found, identify.predicted_tones(args.gamma, args.order))
     if args.json:
         print(json.dumps({"gamma": args.gamma, "window": [args.t_min, args.t_max], "dt": float(t[1] - t[0]),
                           "tones": [i.as_json() for i in ids]}, indent=2))
     else:
         print(f"x(t) tones, Gamma = {args.gamma:g}, window [{args.t_min:g}, {args.t_max:g}]:")
         for i in ids:
-            print(f"  f = {i.frequency:.8f} +- {i.frequency_err:.1e}  decay = {i.decay:+.6e}  a = {i.amplitude:.3e}  "
-                  f"-> {i.identified_as or 'unidentified'}")
+            print(f"  f = {i.frequency:.8f} +- {i.frequency_err:.1e}  decay = {i.decay:+.6e} +- {i.decay_err:.1e}  "
+                  f"a = {i.amplitude:.3e}  phase = {i.phase:+.4f}  -> {i.identified_as or 'unidentified'}")
     return 0
 
 
 def cmd_tones(args) -> int:
+    from rayleigh_walker.numerics.identify import predicted_tones
     rows = predicted_tones(args.gamma, args.order)
     if args.json:
         print(json.dumps({"gamma": args.gamma, "order": args.order,
@@ -306,6 +357,11 @@ def main(argv=None) -> int:
     except (ParameterError, OSError) as err:
         print(f"rayleigh-walker: error: {err}", file=sys.stderr)
         return 2
+    except (ArithmeticError, RuntimeError, ValueError, MemoryError) as err:
+        # a failure of the computation itself (solver, overflow, a claim's internal check): one line, status 1
+        print(f"rayleigh-walker: failed: {type(err).__name__}: {str(err).splitlines()[0] if str(err) else ''}",
+              file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("rayleigh-walker: interrupted", file=sys.stderr)
         return 130

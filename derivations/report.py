@@ -64,6 +64,8 @@ def markdown(rows: list[dict]) -> str:
 
 def check_writable(out_dir: str) -> None:
     """Raise OSError (one line) if out_dir cannot be created or written."""
+    if not out_dir or not out_dir.strip():
+        raise OSError(f"--out={out_dir!r}: empty; allowed: a folder path")
     target = os.path.abspath(out_dir)
     if os.path.exists(target) and not os.path.isdir(target):
         raise OSError(f"--out={out_dir!r}: exists and is not a directory")

@@ -1,14 +1,34 @@
 """Identification of measured tones with predicted families.
 
-A measured tone (frequency f +- df, decay d +- dd) is matched to the predicted tone whose
-frequency is nearest, if the distance is within max(n_sigma * df, rel_tol * max(f_pred, 1));
-otherwise it is 'unidentified'. Decay rates of the predictions are linear (small-amplitude)
-rates; a large transient shifts them, so they only break ties. Frequencies are positive, in units
-of the orbital angular frequency.
+A measured tone (frequency f +- df, decay d +- dd) is a candidate for every predicted tone within
+max(n_sigma * df, rel_tol * max(f, 1)) in frequency; among the candidates the one with the least
+cost |f - f_p|/tol + decay_weight |d - d_p|/(|d| + |d_p| + 1e-3) wins (several families share a
+frequency, e.g. the orbit, lambda_f and lambda_+ + lambda_- all sit at f = 1, and only their decay
+tells them apart). No candidate: 'unidentified'. The predicted decays are linear (small-amplitude)
+rates; a large transient shifts them, which the relative decay term tolerates. Frequencies are
+positive, in units of the orbital angular frequency.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+ORBIT = (1, 0, 0, 0)        # the neutral mode to first order: the circle itself (f = 1, no decay)
+
+
+def predicted_tones(gamma: float, order: int = 3) -> list[dict]:
+    """Harmonic-balance tones of x(t) at Gamma (theory.tones, mpmath digits sized to Gamma).
+
+    Keeps the orbit itself ('orbit', combination (1, 0, 0, 0)) and every combination without a_0;
+    the other a_0 rows repeat a lower-order tone with amplitude x a_0. Values are floats.
+    """
+    from rayleigh_walker.theory import tones
+    out = []
+    for r in tones.lambdified_tones(order, "mpmath")(gamma):
+        if r["rotation"] and r["combination"] != ORBIT:
+            continue
+        out.append({**r, "frequency": float(r["frequency"]), "decay": float(r["decay"]),
+                    "origin": "orbit" if r["combination"] == ORBIT else r["origin"]})
+    return out
 
 
 @dataclass(frozen=True)
@@ -30,7 +50,8 @@ class Identified:
                 "predicted_decay": self.predicted_decay}
 
 
-def identify(tones, predicted, rel_tol: float = 0.01, n_sigma: float = 3.0) -> list[Identified]:
+def identify(tones, predicted, rel_tol: float = 0.01, n_sigma: float = 3.0,
+             decay_weight: float = 0.5) -> list[Identified]:
     """tones: objects with frequency, decay, amplitude, phase, frequency_err, decay_err;
     predicted: dicts with 'frequency', 'decay', 'origin'."""
     out = []
@@ -41,7 +62,7 @@ def identify(tones, predicted, rel_tol: float = 0.01, n_sigma: float = 3.0) -> l
             df = abs(t.frequency - p["frequency"])
             if df > tol:
                 continue
-            cost = df / tol + 1e-3 * abs(t.decay - p["decay"]) / (abs(p["decay"]) + 1e-3)
+            cost = df / tol + decay_weight * abs(t.decay - p["decay"]) / (abs(t.decay) + abs(p["decay"]) + 1e-3)
             if best_cost is None or cost < best_cost:
                 best, best_cost = p, cost
         out.append(Identified(float(t.frequency), float(t.decay), float(t.amplitude), float(t.phase),

@@ -148,7 +148,7 @@ def match_modes(mult: Multipliers, exact: dict):
 
 
 def exact(gamma: float) -> dict:
-    """Exact exponents at one Gamma (mpmath back end, 40 digits), as Python complex numbers."""
+    """Exact exponents at one Gamma (mpmath back end, digits sized to Gamma), as Python complex numbers."""
     return {m: complex(v) for m, v in floquet.lambdified_exponents("mpmath")(gamma).items()}
 
 

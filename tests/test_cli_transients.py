@@ -68,3 +68,51 @@ def test_csv_into_missing_folder_leaves_nothing(tmp_path):
     res = run("transient", "--gamma", "2", "--initial", "1", "0", "0", "1", "--t-max", "5",
               "--csv", str(tmp_path / "no" / "x.csv"))
     assert res.returncode == 2 and not (tmp_path / "no").exists()
+
+
+@pytest.mark.parametrize("args, word", [
+    (["floquet", "--gamma", "1e5"], "gamma"),                                   # monodromy range
+    (["transient", "--gamma", "1e300", "--initial", "1", "0", "0", "1", "--t-max", "1"], "gamma"),
+    (["transient", "--gamma", "1", "--initial", "1", "0", "0", "1e200", "--t-max", "1"], "initial"),
+    (["transient", "--gamma", "1", "--initial", "1", "0", "0", "1", "--t-max", "1", "--rtol", "1"], "rtol"),
+    (["transient", "--gamma", "1", "--initial", "1", "0", "0", "1", "--t-max", "1", "--rtol", "1e-30"], "rtol"),
+    (["transient", "--gamma", "1", "--initial", "1", "0", "0", "1", "--t-max", "1", "--samples", "1"], "samples"),
+    (["transient", "--gamma", "10", "--initial", "1", "0", "0", "1", "--t-max", "1e300"], "t-max"),
+    (["spectrum", "--gamma", "1", "--initial", "1.1", "0", "0", "1", "--t-max", "1e6"], "t-max"),
+    (["spectrum", "--gamma", "1", "--initial", "1.1", "0", "0", "1", "--t-max", "40", "--order", "30"], "order"),
+    (["tones", "--gamma", "1", "--order", "12"], "order"),
+    (["reproduce", "--out", ""], "--out"),
+])
+def test_out_of_range_input_is_refused_before_any_work(args, word, capsys):
+    assert main(args) == 2
+    err = [l for l in capsys.readouterr().err.splitlines() if l.strip()]
+    assert len(err) == 1 and word in err[0] and "allowed" in err[0]
+
+
+def test_csv_to_a_folder_is_refused(tmp_path, capsys):
+    assert main(["transient", "--gamma", "2", "--initial", "1", "0", "0", "1", "--t-max", "5",
+                 "--csv", str(tmp_path) + "/"]) == 2
+    assert "folder" in capsys.readouterr().err and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("g", [1e-12, 1e10, 1e30])
+def test_exact_exponents_and_tones_keep_their_digits_at_extreme_gamma(g):
+    """The Cardano forms cancel ~2 |log10 Gamma| digits; mpmath precision is sized to Gamma, so the
+    slow pair decays at 1/(2 Gamma) (large) or Gamma/2 (small), the leading terms of the series."""
+    from rayleigh_walker.numerics import identify
+    from rayleigh_walker.numerics.monodromy import exact
+    asy = floquet.asymptotics()["large" if g > 1 else "small"]["slow+"]
+    import sympy as sp
+    lead = float(sp.re(sp.N(asy.subs(floquet.G, sp.Float(g, 60)), 40)))
+    ex = exact(g)
+    assert ex["slow+"].real == pytest.approx(lead, rel=1e-6)
+    fam = {r["origin"]: r for r in identify.predicted_tones(g, 2)}
+    assert fam["2*lambda_+"]["decay"] == pytest.approx(-2 * lead, rel=1e-6)
+    assert fam["orbit"]["frequency"] == 1.0 and fam["orbit"]["decay"] == 0.0
+
+
+def test_orbit_tone_is_identified_by_its_decay_not_only_its_frequency(capsys):
+    assert main(["spectrum", "--gamma", "1", "--initial", "1.1", "0", "0", "1", "--t-max", "40", "--json"]) == 0
+    tones = json.loads(capsys.readouterr().out)["tones"]
+    carrier = max(tones, key=lambda t: t["amplitude"])
+    assert carrier["identified_as"] == "orbit"

@@ -17,6 +17,7 @@ Conventions: mu = log(rho)/pi, Im mu in (-1, 1]; modes 'fast', 'neutral', 'slow+
 """
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import mpmath
@@ -31,6 +32,8 @@ G, lam, mu, tau = S.Gamma, S.lam, S.mu, S.tau
 E = sp.Symbol("E")                       # e^{2 i t}
 a_sym = sp.Symbol("a")
 MODES = ("fast", "neutral", "slow+", "slow-")
+#: Gamma_m = 1/(omega_m T_V) inherits the relative uncertainty of T_V = 0.14 +- 0.01 s (Sec. III B)
+PAPER_GAMMA_M_REL_UNCERTAINTY = 0.01 / 0.14
 
 
 def _exp_to_E(expr):
@@ -204,19 +207,46 @@ def asymptotic_root(poly, c0, scale: int, small: str, n_terms: int = 3, max_orde
     return sp.Add(*[cj * gam ** (scale - j) for j, cj in enumerate(cs) if cj != 0])
 
 
+def dominant_balance(poly, scale: int, small: str):
+    """Non-zero leading coefficients c0 of roots lambda = eps^(-scale) (c0 + ...) of poly(lambda, Gamma).
+
+    small = 'large' (Gamma = 1/eps) or 'small' (Gamma = eps), as in asymptotic_root: the lowest
+    power of eps in poly(eps^(-scale) c) must vanish, a polynomial equation for c.
+    """
+    ep = sp.Symbol("varepsilon", positive=True)
+    c = sp.Symbol("c")
+    e = sp.expand(poly.subs(G, 1 / ep if small == "large" else ep).subs(lam, c * ep ** (-scale)) * ep**20)
+    P = sp.Poly(e, ep)
+    (deg,), lead = min(P.terms(), key=lambda t: t[0][0])
+    return [r for r in sp.solve(sp.expand(lead), c) if r != 0]
+
+
+def _pick(roots, kind):
+    """The real root ('real'), or the one with positive / negative imaginary part ('+', '-')."""
+    if kind == "real":
+        (r,) = [r for r in roots if r.is_real]
+    else:
+        (r,) = [r for r in roots if (sp.im(r) > 0) == (kind == "+") and sp.im(r) != 0]
+    return r
+
+
 @lru_cache(maxsize=None)
 def asymptotics(n_terms: int = 3):
-    """Three-term expansions of the three roots of Q for Gamma -> oo and Gamma -> 0."""
+    """Three-term expansions of the three roots of Q for Gamma -> oo and Gamma -> 0.
+
+    Leading balances from dominant_balance: Gamma -> oo, lambda ~ c Gamma (c = -2, the fast root)
+    and lambda ~ c (c^2 = -2, the pair); Gamma -> 0, lambda ~ c Gamma (c = -1) and lambda ~ c
+    (c^2 = -4).
+    """
     Q = cubic_factor().as_expr()
-    # leading balances: Gamma -> oo: lambda ~ -2 Gamma (scale 1) and lambda^2 = -2;
-    # Gamma -> 0: lambda(lambda^2 + 4) = 0 -> lambda ~ -Gamma (scale -1: lambda = eps (c0 + ...)) and +-2i
-    large = {"fast": asymptotic_root(Q, sp.solve(sp.LT(sp.Poly(Q, lam)) + 2 * G * lam**2, lam)[-1] / G if False else -2, 1, "large", n_terms),
-             "slow+": asymptotic_root(Q, sp.sqrt(2) * sp.I, 0, "large", n_terms),
-             "slow-": asymptotic_root(Q, -sp.sqrt(2) * sp.I, 0, "large", n_terms)}
-    small = {"fast": asymptotic_root(Q, -1, -1, "small", n_terms),
-             "slow+": asymptotic_root(Q, 2 * sp.I, 0, "small", n_terms),
-             "slow-": asymptotic_root(Q, -2 * sp.I, 0, "small", n_terms)}
-    return {"large": large, "small": small}
+    out = {}
+    for regime, fast_scale in (("large", 1), ("small", -1)):
+        fast0 = _pick(dominant_balance(Q, fast_scale, regime), "real")
+        pair0 = dominant_balance(Q, 0, regime)
+        out[regime] = {"fast": asymptotic_root(Q, fast0, fast_scale, regime, n_terms),
+                       "slow+": asymptotic_root(Q, _pick(pair0, "+"), 0, regime, n_terms),
+                       "slow-": asymptotic_root(Q, _pick(pair0, "-"), 0, regime, n_terms)}
+    return out
 
 
 @lru_cache(maxsize=None)
@@ -278,8 +308,14 @@ def derive() -> dict[str, Derived]:
     tr2.record("collect", "P(lambda) = lambda Q(lambda); lambda = 0 is the neutral mode", Q.as_expr())
     c = cardano()
     tr2.record("substitute", "depressed cubic lambda = s - a2/3: s^3 + p s + q = 0", sp.Tuple(c["p"], c["q"]))
-    tr2.record("solve", "Cardano with the real cube root A = (q/2 + sqrt(q^2/4 + p^3/27))^(1/3) (the discriminant "
-               "q^2/4 + p^3/27 > 0: one real root)", sp.Tuple(c["fast"], c["slow+"], c["slow-"]))
+    D = sp.factor(c["D"])
+    n_pos = sp.Poly(D, G).count_roots(0, None)
+    if n_pos != 0 or not D.subs(G, 1).is_positive:
+        raise RuntimeError(f"q^2/4 + p^3/27 = {D} changes sign for Gamma > 0: Cardano branch not uniform")
+    tr2.record("check", "q^2/4 + p^3/27 has no root for Gamma > 0 (Sturm count) and is positive at Gamma = 1: "
+               "one real root and a complex pair for every Gamma > 0", D)
+    tr2.record("solve", "Cardano with the real cube root A = (q/2 + sqrt(q^2/4 + p^3/27))^(1/3)",
+               sp.Tuple(c["fast"], c["slow+"], c["slow-"]))
     worst = _check_roots([c["fast"], c["slow+"], c["slow-"]])
     tr2.record("check", f"|Q(root)| at Gamma = 1/1000, 1/3, 1, 7, 1000 (50 digits): {worst:.1e}", sp.Float(worst, 3))
     if worst > 1e-30:
@@ -313,10 +349,15 @@ def derive() -> dict[str, Derived]:
     tr4.record("check", "a - b > 0 for all a > 0: the slowest non-neutral rate is b (the slow pair)", rate["a_minus_b"])
     tr4.record("solve", "db/da = 0: a_m, b_max", sp.Tuple(rate["a_m"], rate["b_max"]))
     gm_eq = sp.Eq(sp.Symbol("Gamma_m"), rate["Gamma_m"])
+    paper_gm = sp.Rational(7, 4)                     # the paper's Gamma_m = 1.75
+    gm_rel = abs(float(rate["Gamma_m"] / paper_gm) - 1)
+    gm_agrees = gm_rel < PAPER_GAMMA_M_REL_UNCERTAINTY
     gm = tr4.done("gamma-m-linear", "Sec. III B, Gamma_m = 1.75 (Fig. 4)", gm_eq,
-                  Comparison(sp.Eq(sp.Symbol("Gamma_m"), sp.Float(1.75)), False,
+                  Comparison(sp.Eq(sp.Symbol("Gamma_m"), paper_gm), gm_agrees,
                              f"linear theory: Gamma_m = {sp.sstr(rate['Gamma_m'])} = {float(rate['Gamma_m']):.4f}, "
-                             "not 1.75"), ("characteristic-polynomial",))
+                             f"{gm_rel:.0%} from 1.75 ({'within' if gm_agrees else 'outside'} the "
+                             f"{PAPER_GAMMA_M_REL_UNCERTAINTY:.0%} that T_V = 0.14 +- 0.01 s allows)"),
+                  ("characteristic-polynomial",))
     return {d.label: d for d in (poly, expo, asym_d, gm)}
 
 
@@ -334,6 +375,12 @@ def x_frequencies(backend: str = "numpy"):
     return lambda g: {m: fn(g) for m, fn in fns.items()}
 
 
+def precision_for(g, base: int = 30) -> int:
+    """mpmath digits for the Cardano forms at Gamma = g: they cancel about 2 |log10 Gamma| digits
+    (Re lambda_+- ~ -1/(2 Gamma) from terms of order Gamma; lambda_f ~ -Gamma from terms of order 1)."""
+    return base + 3 * int(math.ceil(abs(math.log10(float(g)))))
+
+
 @lru_cache(maxsize=None)
 def lambdified_exponents(backend: str = "numpy"):
     """Gamma -> {mode: mu} generated from the exact roots (numpy: complex arrays; mpmath: mpc)."""
@@ -345,8 +392,8 @@ def lambdified_exponents(backend: str = "numpy"):
             return {m: np.asarray(fn(g), dtype=complex) * np.ones_like(g) for m, fn in fns.items()}
         return f
     if backend == "mpmath":
-        def f(g, dps: int = 40):
-            with mpmath.workdps(dps):
+        def f(g, dps: int | None = None):
+            with mpmath.workdps(dps or precision_for(g)):
                 gm = mpmath.mpf(g)
                 return {m: mpmath.mpc(fn(gm)) for m, fn in fns.items()}
         return f
