@@ -180,10 +180,21 @@ def _equations(name):
     return registry.derive(name) if name else registry.all_results()
 
 
-def _atomic_write(path: str, text: str) -> None:
+def _check_output_file(option: str, path: str) -> str:
+    """Refuse (OSError, one line) an output path that is a folder or lies in a missing one; return its folder.
+
+    Called before any work, so that a bad path costs nothing and leaves nothing behind."""
     folder = os.path.dirname(os.path.abspath(path))
+    if path.endswith(os.sep) or os.path.isdir(path):
+        raise OSError(f"{option}={path!r}: is a folder; allowed: a file path")
     if not os.path.isdir(folder):
-        raise OSError(f"--latex={path!r}: folder {folder!r} does not exist")
+        raise OSError(f"{option}={path!r}: folder {folder!r} does not exist")
+    return folder
+
+
+def _atomic_write(option: str, path: str, text: str) -> None:
+    """Write to a temporary file beside path, then rename: no half-written file on failure."""
+    folder = _check_output_file(option, path)
     fd, tmp = tempfile.mkstemp(prefix=".rw-", dir=folder)
     try:
         with os.fdopen(fd, "w") as fh:
@@ -200,12 +211,10 @@ def cmd_derive(args) -> int:
     from rayleigh_walker.theory import latex
     from rayleigh_walker.theory.derived import show
     if args.latex:
-        folder = os.path.dirname(os.path.abspath(args.latex))
-        if not os.path.isdir(folder):
-            raise OSError(f"--latex={args.latex!r}: folder {folder!r} does not exist")
+        _check_output_file("--latex", args.latex)
     eqs = _equations(args.name)
     if args.latex:
-        _atomic_write(args.latex, latex.document(eqs))
+        _atomic_write("--latex", args.latex, latex.document(eqs))
     if args.json:
         print(json.dumps({"equations": [{"label": d.label, "paper": d.paper, "latex": d.latex(),
                                          "sympy": sp.srepr(d.equation)} for d in eqs]}, indent=2))
@@ -271,11 +280,7 @@ def _integrate(args, t_eval=None):
 def cmd_transient(args) -> int:
     import numpy as np
     if args.csv:
-        folder = os.path.dirname(os.path.abspath(args.csv))
-        if args.csv.endswith(os.sep) or os.path.isdir(args.csv):
-            raise OSError(f"--csv={args.csv!r}: is a folder; allowed: a file path")
-        if not os.path.isdir(folder):
-            raise OSError(f"--csv={args.csv!r}: folder {folder!r} does not exist")
+        _check_output_file("--csv", args.csv)
     tr = _integrate(args)
     t = np.linspace(0, args.t_max, args.samples)
     s = tr.sol(t)
@@ -284,7 +289,7 @@ def cmd_transient(args) -> int:
     if args.csv:
         rows = ["t,x,y,vx,vy,r,v,E"] + [",".join(f"{c:.12g}" for c in row)
                                          for row in zip(t, s[0], s[2], s[1], s[3], r, v, E)]
-        _atomic_write(args.csv, "\n".join(rows) + "\n")
+        _atomic_write("--csv", args.csv, "\n".join(rows) + "\n")
     summary = {"gamma": args.gamma, "initial": list(args.initial), "t_max": args.t_max, "rtol": tr.rtol,
                "atol": tr.atol, "method": tr.method, "units": tr.units,
                "final": {"r": float(r[-1]), "v": float(v[-1]), "E": float(E[-1])}}
@@ -307,7 +312,6 @@ def cmd_spectrum(args) -> int:
     if args.t_max - args.t_min > SPECTRUM_WINDOW_MAX:
         raise ParameterError(f"t-max={args.t_max:g}: allowed: t-max - t-min <= {SPECTRUM_WINDOW_MAX:g} "
                              "(the pencil uses at most 2000 samples of the window)")
-    _check_ode_args(args)
     dt = 0.05
     n = int(round((args.t_max - args.t_min) / dt)) + 1
     if n < 64:
@@ -333,12 +337,12 @@ def cmd_tones(args) -> int:
     rows = predicted_tones(args.gamma, args.order)
     if args.json:
         print(json.dumps({"gamma": args.gamma, "order": args.order,
-                          "tones": [{"frequency": float(r["frequency"]), "decay": float(r["decay"]),
-                                     "order": int(r["order"]), "origin": r["origin"]} for r in rows]}, indent=2))
+                          "tones": [{"frequency": r["frequency"], "decay": r["decay"],
+                                     "order": r["order"], "origin": r["origin"]} for r in rows]}, indent=2))
     else:
         print(f"tones of x(t) about the circle, Gamma = {args.gamma:g}, to order {args.order}:")
         for r in rows:
-            print(f"  order {r['order']}  {r['origin']:24s} f = {float(r['frequency']):.8f}  decay = {float(r['decay']):.6e}")
+            print(f"  order {r['order']}  {r['origin']:24s} f = {r['frequency']:.8f}  decay = {r['decay']:.6e}")
     return 0
 
 

@@ -16,9 +16,6 @@ PAPER_ERR = 0.02                       # the paper's quoted uncertainty on f_2^+
 DT = 0.05
 
 
-predicted = identify.predicted_tones
-
-
 PENCIL_ORDER = 40      # fixed for every Gamma and n: the automatic order drops tones below ~1e-6 of the orbit
 T_SKIP = 20.0          # the fast mode (decay ~2 Gamma) is gone by then
 
@@ -29,7 +26,7 @@ def small_amplitude_tones(gamma: float, r0: float = 1.05, t_max: float = 300.0):
     tr = T.switch(r0, gamma, t_max, method="LSODA", rtol=1e-12, atol=1e-14)
     t = np.arange(T_SKIP, t_max, DT)
     found = spectral.estimate_tones(t, tr.sol(t)[0], order=PENCIL_ORDER)
-    return tuple(identify.identify(found, predicted(gamma)))
+    return tuple(identify.identify(found, identify.predicted_tones(gamma)))
 
 
 @lru_cache(maxsize=None)

@@ -10,7 +10,9 @@ positive, in units of the orbital angular frequency.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
+
+from .spectral import Tone
 
 ORBIT = (1, 0, 0, 0)        # the neutral mode to first order: the circle itself (f = 1, no decay)
 
@@ -32,22 +34,15 @@ def predicted_tones(gamma: float, order: int = 3) -> list[dict]:
 
 
 @dataclass(frozen=True)
-class Identified:
-    frequency: float
-    decay: float
-    amplitude: float
-    phase: float
-    frequency_err: float
-    decay_err: float
-    identified_as: str | None
-    predicted_frequency: float | None
-    predicted_decay: float | None
+class Identified(Tone):
+    """A measured tone (the fields of spectral.Tone) and the family it is identified with."""
+
+    identified_as: str | None = None
+    predicted_frequency: float | None = None
+    predicted_decay: float | None = None
 
     def as_json(self) -> dict:
-        return {"frequency": self.frequency, "decay": self.decay, "amplitude": self.amplitude, "phase": self.phase,
-                "frequency_err": self.frequency_err, "decay_err": self.decay_err,
-                "identified_as": self.identified_as, "predicted_frequency": self.predicted_frequency,
-                "predicted_decay": self.predicted_decay}
+        return asdict(self)
 
 
 def identify(tones, predicted, rel_tol: float = 0.01, n_sigma: float = 3.0,
@@ -65,9 +60,8 @@ def identify(tones, predicted, rel_tol: float = 0.01, n_sigma: float = 3.0,
             cost = df / tol + decay_weight * abs(t.decay - p["decay"]) / (abs(t.decay) + abs(p["decay"]) + 1e-3)
             if best_cost is None or cost < best_cost:
                 best, best_cost = p, cost
-        out.append(Identified(float(t.frequency), float(t.decay), float(t.amplitude), float(t.phase),
-                              float(t.frequency_err), float(t.decay_err),
-                              None if best is None else best["origin"],
-                              None if best is None else float(best["frequency"]),
-                              None if best is None else float(best["decay"])))
+        measured = {f.name: float(getattr(t, f.name)) for f in fields(Tone)}
+        out.append(Identified(**measured) if best is None else
+                   Identified(**measured, identified_as=best["origin"], predicted_frequency=float(best["frequency"]),
+                              predicted_decay=float(best["decay"])))
     return out

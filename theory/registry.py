@@ -21,11 +21,20 @@ def register(name: str, module: str) -> None:
     DERIVATIONS[name] = module
 
 
-def derive(name: str) -> list[Derived]:
+def _module(name: str):
     if name not in DERIVATIONS:
         raise KeyError(name)
-    mod = import_module(f"{__package__}.{DERIVATIONS[name]}")
-    return list(mod.derive().values())
+    return import_module(f"{__package__}.{DERIVATIONS[name]}")
+
+
+def derive(name: str) -> list[Derived]:
+    return list(_module(name).derive().values())
+
+
+def _cached(name: str) -> bool:
+    """True when this process has already derived `name` (its module's derive() is lru-cached)."""
+    info = getattr(_module(name).derive, "cache_info", None)
+    return info is not None and info().currsize > 0
 
 
 #: derivations that need nothing of the linearisation chain (model -> linearization -> floquet ->
@@ -54,8 +63,9 @@ def all_results(parallel: bool = True) -> list[Derived]:
     """Every derived result, in the order of DERIVATIONS, each label once.
 
     parallel: derive INDEPENDENT in a forked second process meanwhile (the results are the same
-    objects, pickled back; a failure there is raised here)."""
-    side = [n for n in DERIVATIONS if n in INDEPENDENT] if parallel else []
+    objects, pickled back; a failure there is raised here), except those this process already
+    holds (after the claims ledger, say), which cost nothing here."""
+    side = [n for n in DERIVATIONS if n in INDEPENDENT and not _cached(n)] if parallel else []
     pool, job = _side_pool(side)
     if pool is None:
         side = []

@@ -365,26 +365,30 @@ def _root_exprs():
 def family_form(N: int = 3):
     """Frequency and decay of the families (0, 0, n, 0), n = 1..N, with lambda_+- = -b +- i omega.
 
-    Returns (frequencies, decays, omega, b): from s = n lambda_+ and the rule f = |1 + Im s|,
-    d = -Re s of tone_exprs, with omega, b > 0 symbols."""
+    Returns (frequencies, decays, omega, b): tone_rule of s = n lambda_+, with omega, b > 0 symbols."""
     om, b = sp.symbols("omega b", positive=True)
     sub = {l_p: -b + sp.I * om, l_m: -b - sp.I * om}
     fs, ds = [], []
     for n in range(1, N + 1):
-        s = exponent((0, 0, n, 0)).subs(sub)
-        fs.append(sp.Abs(1 + sp.im(s)))
-        ds.append(sp.expand(-sp.re(s)))
+        f, d = tone_rule(exponent((0, 0, n, 0)).subs(sub), evaluate=True)
+        fs.append(f)
+        ds.append(sp.expand(d))
     return tuple(fs), tuple(ds), om, b
+
+
+def tone_rule(s, evaluate: bool = False):
+    """(frequency, decay) in x(t) = Re(e^{it}(1 + w)) of a term e^{s t} of w: (|1 + Im s|, -Re s).
+
+    evaluate=False keeps the expression tree as built (for lambdify); True lets SymPy simplify."""
+    if s == 0:
+        return sp.Integer(1), sp.Integer(0)
+    return (sp.Abs(1 + sp.im(s, evaluate=evaluate), evaluate=evaluate),
+            sp.re(sp.expand(-s), evaluate=evaluate))
 
 
 def tone_exprs(m):
     """(frequency, decay) of the combination m as SymPy expressions in Gamma (exact roots)."""
-    s = sp.Add(*[mk * rk for mk, rk in zip(m, _root_exprs())])
-    if s == 0:
-        return sp.Integer(1), sp.Integer(0)
-    f = sp.Abs(1 + sp.im(s, evaluate=False), evaluate=False)
-    d = sp.re(sp.expand(-s), evaluate=False)
-    return f, d
+    return tone_rule(sp.Add(*[mk * rk for mk, rk in zip(m, _root_exprs())]))
 
 
 @lru_cache(maxsize=None)
@@ -418,9 +422,7 @@ def _lambdified_rows(N: int, backend: str):
     ls = sp.symbols("l_f l_p l_m")
     pairs = []
     for r in rows:
-        sm = sum(mk * lk for mk, lk in zip(r["combination"][1:], ls))
-        pairs.append(sp.Tuple(sp.Abs(1 + sp.im(sm, evaluate=False), evaluate=False), sp.re(-sm, evaluate=False))
-                     if sm != 0 else sp.Tuple(1, 0))
+        pairs.append(sp.Tuple(*tone_rule(sum(mk * lk for mk, lk in zip(r["combination"][1:], ls)))))
     fns = sp.lambdify(ls, pairs, modules=backend)
     return rows, roots, fns
 
