@@ -14,6 +14,7 @@ DERIVATIONS = {
     "linearization": "linearization",
     "floquet": "floquet",
     "tones": "tones",
+    "one-bounce": "onebounce",
 }
 
 
@@ -38,8 +39,9 @@ def _cached(name: str) -> bool:
 
 
 #: derivations that need nothing of the linearisation chain (model -> linearization -> floquet ->
-#: tones); all_results() runs them in a second process when there is a second core
-INDEPENDENT = ("appendix", "energy", "orbits")
+#: tones; one-bounce re-derives only the Floquet polynomial, ~2 s); all_results() runs them in a
+#: second process when there is a second core
+INDEPENDENT = ("appendix", "energy", "orbits", "one-bounce")
 
 
 def _derive_many(names):

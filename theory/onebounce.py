@@ -1,0 +1,536 @@
+"""The untruncated one-bounce pilot-wave model of the appendix, its steady states and their stability.
+
+Model (SI units), premise of the appendix without its truncations:
+
+    m dV/dt = -kappa r - mu_0 V - C grad_X h |_{X = r(t)},   h(X, t) = h_0 J_0(k_F |X - r(t - T_F)|).
+
+State: r(t) = (x, y) [m] and V(t) = dr/dt [m/s]. History: r(s) for s in [t - T_F, t]; only the
+delayed position r(t - T_F) enters. Parameters: m [kg], mu_0 [kg/s], C h_0 = Ch_0 [N]
+(the product only), k_F [1/m], T_F [s], kappa [N/m]. With Delta = r(t) - r(t - T_F) the wave force
+is derived (SymPy gradient) as
+
+    F_wave = Ch_0 k_F J_1(k_F |Delta|) Delta/|Delta|,
+
+directed from the last impact to the drop. Derived here:
+
+* free walking, Delta = V T_F: the same balance as the appendix's untruncated free speed
+  (`propulsion`, free-speed-exact), compared symbolically;
+* circular orbits r = R (cos Omega t, sin Omega t): the tangential and radial balances, and,
+  eliminating the Bessel factor between them, the exact frequency relation
+  kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2), which does not involve R (the chord from the
+  last impact leans outward by Omega T_F/2, so the radial wave force is mu_0 V tan(Omega T_F/2));
+* the radius prefactor a = omega/Omega (omega^2 = kappa/m) in the short-memory limit
+  eps = omega T_F -> 0 at fixed nu = mu_0 T_F/m: a = sqrt(1 + nu/2) + O(eps^2); the leading
+  term is a wave-induced added mass m + mu_0 T_F/2 in the radial balance;
+* the calibration to the Rayleigh model: gamma_0 = m/T_V and the exact free speed V_0 fix mu_0 and
+  Ch_0 once z = k_F V_0 T_F is known;
+* the linearisation about the orbit in the frame rotating with it: s' = A_0 s + A_1 s(t - T_F),
+  s = (u, u'), whose characteristic roots lambda (Re < 0 except the rotation mode lambda = 0) decide
+  stability. The same rotating-frame construction applied to the Rayleigh force, without delay, is
+  checked to give the Floquet polynomial lambda (lambda^3 + 2 Gamma lambda^2 + 4 lambda + 4 Gamma).
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import mpmath
+import sympy as sp
+
+from . import symbols as S
+from .derived import Derived, Trace, compare, is_zero
+from .validation import ParameterError
+
+Ch_0 = sp.Symbol("Ch_0", positive=True)            # the product C h_0 [N]
+R = sp.Symbol("R", positive=True)                  # orbit radius [m]
+Omega = sp.Symbol("Omega", positive=True)          # orbital angular frequency [rad/s]
+nu = sp.Symbol("nu", positive=True)                # mu_0 T_F/m
+a_pref = sp.Symbol("a", positive=True)             # radius prefactor omega/Omega
+S.LATEX_NAMES.update({Ch_0: "C h_0", Omega: r"\Omega", nu: r"\nu"})
+
+X1, X2 = sp.symbols("X_1 X_2", real=True)          # field point
+x, y, vx, vy = sp.symbols("x y v_x v_y", real=True)          # r(t), V(t)
+xd, yd = sp.symbols("x_d y_d", real=True)                    # r(t - T_F)
+PARAMS = (S.m, S.mu_0, Ch_0, S.k_F, S.T_F, S.kappa)
+STATE = (x, y, vx, vy)
+DELAYED = (xd, yd)
+
+
+def _rot(angle):
+    return sp.Matrix([[sp.cos(angle), -sp.sin(angle)], [sp.sin(angle), sp.cos(angle)]])
+
+
+J = sp.Matrix([[0, -1], [1, 0]])
+
+
+# --- the model -------------------------------------------------------------------------------
+
+def wave_field():
+    """h at the field point X from the last impact at r(t - T_F) = (x_d, y_d), with C h_0 -> Ch_0/C."""
+    return sp.besselj(0, S.k_F * sp.sqrt((X1 - xd) ** 2 + (X2 - yd) ** 2))
+
+
+@lru_cache(maxsize=None)
+def _force_trace():
+    tr = Trace()
+    hx = tr.premise("one-bounce field h = h_0 J_0(k_F |X - r(t - T_F)|), r(t - T_F) = (x_d, y_d); "
+                    "F_wave = -C grad_X h at X = r(t) = (x, y)", S.h_0 * wave_field())
+    g = tr.apply("differentiate", "grad_X h (SymPy diff of the Bessel field)",
+                 lambda e: sp.Matrix([e.diff(X1), e.diff(X2)]), hx)
+    F = tr.apply("substitute", "at the drop X = r(t); F_wave = -C grad h with C h_0 = Ch_0",
+                 lambda e: (-S.C * e.subs({X1: x, X2: y})).subs(S.C, Ch_0 / S.h_0), g)
+    return tr, F.applyfunc(sp.simplify)
+
+
+def wave_force():
+    """F_wave(r, r_d) as a 2-vector in x, y, x_d, y_d (derived)."""
+    return _force_trace()[1]
+
+
+def _force_of_chord(D):
+    """The derived force with Delta = r - r_d replaced by the 2-vector D (it depends on Delta only)."""
+    return wave_force().subs({xd: x - D[0], yd: y - D[1]}, simultaneous=True).applyfunc(sp.expand)
+
+
+@lru_cache(maxsize=None)
+def model_equations():
+    """(dr/dt, dV/dt) = (V, (-kappa r - mu_0 V + F_wave)/m): the delay equation, derived force inside."""
+    F = wave_force()
+    acc = (-S.kappa * sp.Matrix([x, y]) - S.mu_0 * sp.Matrix([vx, vy]) + F) / S.m
+    return sp.Matrix([vx, vy, acc[0], acc[1]])
+
+
+@lru_cache(maxsize=None)
+def rhs(backend: str = "math"):
+    """Generated right-hand side f(x, y, v_x, v_y, x_d, y_d, m, mu_0, Ch_0, k_F, T_F, kappa) -> 4 derivatives.
+
+    The chord |Delta| -> 0 (a drop at rest on its last impact) is a removable singularity of the
+    force (J_1(k_F s)/s -> k_F/2, F -> 0) that the generated code does not remove: histories must
+    move the drop (|Delta| > 0), as every walking state does."""
+    if backend == "math":
+        from scipy.special import j1          # the one Bessel function the force needs, scalar and fast
+        mods = [{"besselj": lambda n, v: float(j1(v)) if n == 1 else _no_order(n)}, "math"]
+    else:
+        mods = {"numpy": ["numpy", "scipy"], "mpmath": "mpmath"}[backend]
+    return sp.lambdify(STATE + DELAYED + PARAMS, list(model_equations()), modules=mods, cse=True)
+
+
+def _no_order(n):
+    raise ValueError(f"besselj order {n}: the one-bounce force needs only J_1")
+
+
+# --- steady states ---------------------------------------------------------------------------
+
+def _orbit_residual():
+    """Force balance on the circle r = R (cos Omega t, sin Omega t), projected at t = 0 on e_r, e_theta."""
+    t = S.t
+    pos = lambda tt: sp.Matrix([R * sp.cos(Omega * tt), R * sp.sin(Omega * tt)])
+    rt, rd = pos(t), pos(t - S.T_F)
+    F = wave_force().subs({x: rt[0], y: rt[1], xd: rd[0], yd: rd[1]})
+    res = S.m * rt.diff(t, 2) + S.kappa * rt + S.mu_0 * rt.diff(t) - F
+    e_r = sp.Matrix([sp.cos(Omega * t), sp.sin(Omega * t)])
+    e_t = sp.Matrix([-sp.sin(Omega * t), sp.cos(Omega * t)])
+    return res, sp.Matrix([res.dot(e_r), res.dot(e_t)])
+
+
+def _half_angle(e):
+    """cos(Omega T_F) = 1 - 2 sin^2(psi), sin(Omega T_F) = 2 sin(psi) cos(psi), psi = Omega T_F/2 in (0, pi/2)."""
+    s, c = sp.Symbol("s_psi", positive=True), sp.Symbol("c_psi", positive=True)
+    e = e.subs({sp.cos(Omega * S.T_F): 1 - 2 * s**2, sp.sin(Omega * S.T_F): 2 * s * c})
+    e = sp.simplify(e).subs(sp.sqrt(c**2 + s**2), 1)
+    if e.has(c**2 + s**2):
+        raise RuntimeError(f"half-angle form left sin^2 + cos^2 in {e}")
+    psi = Omega * S.T_F / 2
+    return e.subs({s: sp.sin(psi), c: sp.cos(psi)})
+
+
+def _rotation_invariant(res, proj) -> bool:
+    """The projected residual does not depend on t: compare at random t by substitution."""
+    vals = {R: sp.Rational(7, 3), Omega: sp.Rational(3, 5), S.T_F: sp.Rational(1, 4), S.m: 2, S.mu_0: 3,
+            Ch_0: 5, S.k_F: sp.Rational(9, 7), S.kappa: sp.Rational(4, 3)}
+    p0 = [sp.N(e.subs(vals).subs(S.t, 0), 30) for e in proj]
+    for tv in (sp.Rational(1, 3), sp.Rational(-17, 5)):
+        p1 = [sp.N(e.subs(vals).subs(S.t, tv), 30) for e in proj]
+        if any(abs(a - b) > 1e-25 for a, b in zip(p0, p1)):
+            return False
+    return True
+
+
+@lru_cache(maxsize=None)
+def orbit_balances():
+    """(trace, radial balance, tangential balance) of the circular orbit, in psi = Omega T_F/2."""
+    tr, _ = _force_trace()
+    tr = Trace(list(tr.steps))
+    tr.premise("circular orbit r = R (cos Omega t, sin Omega t) in the delay equation", sp.Tuple(R, Omega))
+    res, proj = _orbit_residual()
+    if not _rotation_invariant(res, proj):
+        raise RuntimeError("the projected orbit residual depends on t")
+    tr.record("project", "residual on e_r and e_theta (the same at every t: checked by substitution)",
+              proj.subs(S.t, 0))
+    bal = tr.apply("substitute", "half angle psi = Omega T_F/2: |Delta| = 2 R sin(psi) (0 < Omega T_F < pi)",
+                   lambda e: e.subs(S.t, 0).applyfunc(_half_angle), proj)
+    return tr, bal[0], bal[1]
+
+
+def _bessel_term(expr):
+    terms = [b for b in expr.atoms(sp.besselj)]
+    if len(terms) != 1:
+        raise RuntimeError(f"expected one Bessel factor in {expr}, found {terms}")
+    return terms[0]
+
+
+@lru_cache(maxsize=None)
+def orbit_relations():
+    """The frequency relation kappa(Omega) and the radius equation, derived from the two balances."""
+    tr, rad, tan = orbit_balances()
+    Jb = _bessel_term(tan)
+    Jsym = sp.Symbol("J")
+    Jsol = sp.solve(tan.subs(Jb, Jsym), Jsym)
+    if len(Jsol) != 1:
+        raise RuntimeError(f"tangential balance is not linear in the Bessel factor: {Jsol}")
+    tr.record("solve", "tangential balance for the Bessel factor J_1(2 k_F R sin psi)", sp.Eq(Jb, Jsol[0]))
+    rad_noJ = sp.simplify(rad.subs(Jb, Jsol[0]))
+    ksol = sp.solve(rad_noJ, S.kappa)
+    if len(ksol) != 1:
+        raise RuntimeError(f"radial balance does not fix kappa uniquely: {ksol}")
+    kap = sp.simplify(ksol[0])
+    if kap.has(R):
+        raise RuntimeError(f"frequency relation depends on R: {kap}")
+    freq = sp.Eq(S.kappa, sp.expand(kap))
+    tr.record("substitute", "into the radial balance: R cancels, kappa as a function of Omega", freq)
+    radius = sp.Eq(S.mu_0 * R * Omega, sp.expand(S.mu_0 * R * Omega - tan))
+    return tr, freq, radius
+
+
+@lru_cache(maxsize=None)
+def short_memory_prefactor(order: int = 4):
+    """a = omega/Omega as a series in eps = omega T_F at fixed nu = mu_0 T_F/m, to O(eps^order).
+
+    From kappa = m omega^2 and the frequency relation: a^2 = 1 + (mu_0/(m Omega)) tan(Omega T_F/2),
+    with Omega T_F = eps/a. Solved order by order (a = a_0 + a_2 eps^2 + ...)."""
+    _, freq, _ = orbit_relations()
+    e = S.eps
+    # kappa = m omega^2, omega = eps/T_F, Omega = eps/(a T_F), mu_0 = nu m/T_F
+    rel = (freq.rhs - freq.lhs).subs(S.kappa, S.m * (e / S.T_F) ** 2)
+    rel = rel.subs(Omega, e / (a_pref * S.T_F)).subs(S.mu_0, nu * S.m / S.T_F)
+    rel = sp.expand(sp.simplify(rel * S.T_F**2 / (S.m * e**2)) * a_pref**2)
+    if rel.has(S.m, S.T_F):
+        raise RuntimeError(f"prefactor relation is not a function of (a, nu, eps): {rel}")
+    cs = sp.symbols(f"a_0:{order + 1}")
+    ansatz = sum(cs[k] * e**k for k in range(0, order + 1, 2))
+    ser = sp.expand(sp.series(rel.subs(a_pref, ansatz), e, 0, order + 1).removeO())
+    sol = {}
+    for k in range(0, order + 1, 2):
+        ck = sp.expand(ser.coeff(e, k).subs(sol))
+        if k == 0:
+            roots = [r for r in sp.solve(ck, cs[0]) if r.subs(nu, 1).is_positive]
+            if len(roots) != 1:
+                raise RuntimeError(f"a_0 not unique: {roots}")
+            sol[cs[0]] = roots[0]
+        else:
+            rk = sp.solve(ck, cs[k])
+            if len(rk) != 1:
+                raise RuntimeError(f"a_{k} not unique: {rk}")
+            sol[cs[k]] = sp.factor(rk[0], deep=True)
+    series = sum(sol[cs[k]] * e**k for k in range(0, order + 1, 2))
+    return rel, series
+
+
+@lru_cache(maxsize=None)
+def calibration():
+    """mu_0 and Ch_0 from gamma_0 (= m/T_V), the exact free speed V_0 and z = k_F V_0 T_F.
+
+    Free walking -mu_0 V_0 + Ch_0 k_F J_1(z) = 0 together with gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0
+    (the derived appendix form). Returns {mu_0: ..., Ch_0: ...} in gamma_0, z, k_F, T_F."""
+    from .propulsion import derive as derive_appendix
+    d = derive_appendix()
+    free = d["free-speed-exact"].equation.subs(S.C, Ch_0 / S.h_0)
+    g0 = d["gamma0"].equation.subs(S.C, Ch_0 / S.h_0)
+    Vz = S.z / (S.k_F * S.T_F)
+    sol = sp.solve([free.subs(S.V, Vz), g0], [S.mu_0, Ch_0], dict=True)
+    if len(sol) != 1:
+        raise RuntimeError(f"calibration not unique: {sol}")
+    return {k: sp.simplify(v) for k, v in sol[0].items()}
+
+
+# --- linearisation in the rotating frame ------------------------------------------------------
+
+q1, q2, p1, p2, a1, a2, qd1, qd2 = sp.symbols("q_1 q_2 p_1 p_2 qdd_1 qdd_2 q_d1 q_d2", real=True)
+S.LATEX_NAMES.update({p1: r"\dot q_1", p2: r"\dot q_2", a1: r"\ddot q_1", a2: r"\ddot q_2",
+                      qd1: r"q_1(t - T_F)", qd2: r"q_2(t - T_F)"})
+
+
+def _rotating_kinematics():
+    """Rot(-Omega t) d^k/dt^k [Rot(Omega t) q(t)] for k = 1, 2, with q, q', q'' as symbols."""
+    t = S.t
+    f1, f2 = sp.Function("q1")(t), sp.Function("q2")(t)
+    r = _rot(Omega * t) * sp.Matrix([f1, f2])
+    back = _rot(-Omega * t)
+    sub = lambda e: e.subs({f1.diff(t, 2): a1, f2.diff(t, 2): a2}).subs(
+        {f1.diff(t): p1, f2.diff(t): p2}).subs({f1: q1, f2: q2})
+    vel = (back * r.diff(t)).applyfunc(lambda e: sp.trigsimp(sp.expand(sub(e))))
+    acc = (back * r.diff(t, 2)).applyfunc(lambda e: sp.trigsimp(sp.expand(sub(e))))
+    return vel, acc
+
+
+def _equivariant(Ffun) -> bool:
+    """F(Rot(theta) D) = Rot(theta) F(D) for the derived chord force (checked by substitution)."""
+    th = sp.Symbol("theta", real=True)
+    D = sp.Matrix(sp.symbols("D_1 D_2", real=True))
+    diff = Ffun(_rot(th) * D) - _rot(th) * Ffun(D)
+    vals = {th: sp.Rational(5, 7), D[0]: sp.Rational(3, 11), D[1]: sp.Rational(-2, 3), Ch_0: 3,
+            S.k_F: sp.Rational(13, 5)}
+    return all(abs(sp.N(e.subs(vals), 30)) < 1e-25 for e in diff)
+
+
+@lru_cache(maxsize=None)
+def rotating_frame():
+    """(trace, residual) of the delay equation for r = Rot(Omega t) q(t), multiplied by Rot(-Omega t).
+
+    residual = m (q'' + 2 Omega J q' - Omega^2 q) + kappa q + mu_0 (q' + Omega J q)
+               - F_wave(q - Rot(-Omega T_F) q_d),   q_d = q(t - T_F)."""
+    tr, _ = _force_trace()
+    tr = Trace(list(tr.steps))
+    tr.premise("rotating frame r(t) = Rot(Omega t) q(t); residual of the delay equation times Rot(-Omega t)",
+               sp.Tuple(q1, q2))
+    vel, acc = _rotating_kinematics()
+    tr.record("differentiate", "Rot(-Omega t) r' and Rot(-Omega t) r''", sp.Tuple(vel, acc))
+    if not _equivariant(_force_of_chord):
+        raise RuntimeError("the wave force is not rotation-equivariant")
+    chord = sp.Matrix([q1, q2]) - _rot(-Omega * S.T_F) * sp.Matrix([qd1, qd2])
+    tr.record("substitute", "Rot(-Omega t) F_wave(Delta) = F_wave(Rot(-Omega t) Delta) (checked by substitution), "
+              "Rot(-Omega t) Delta = q - Rot(-Omega T_F) q_d", chord)
+    res = S.m * acc + S.kappa * sp.Matrix([q1, q2]) + S.mu_0 * vel - _force_of_chord(chord)
+    return tr, res
+
+
+@lru_cache(maxsize=None)
+def linearised_delay_system():
+    """(trace, A_0, A_1, steady residual): s' = A_0 s + A_1 s(t - T_F), s = (u_1, u_2, u_1', u_2'),
+    about q = (R, 0), in terms of R, Omega and the parameters."""
+    tr, res = rotating_frame()
+    steady = {q1: R, q2: 0, qd1: R, qd2: 0, p1: 0, p2: 0, a1: 0, a2: 0}
+    M2 = res.jacobian([a1, a2]).subs(steady)
+    M1 = res.jacobian([p1, p2]).subs(steady)
+    M0 = res.jacobian([q1, q2]).subs(steady)
+    Md = res.jacobian([qd1, qd2]).subs(steady)
+    tr.record("linearise", "q = (R, 0) + u: M_2 u'' + M_1 u' + M_0 u + M_d u(t - T_F) = 0",
+              sp.Tuple(M2, M1, M0, Md))
+    inv = M2.inv()
+    Z, I = sp.zeros(2), sp.eye(2)
+    A0 = sp.Matrix(sp.BlockMatrix([[Z, I], [-inv * M0, -inv * M1]]))
+    A1 = sp.Matrix(sp.BlockMatrix([[Z, Z], [-inv * Md, Z]]))
+    tr.record("identify", "first-order form with s = (u, u')", sp.Tuple(A0, A1))
+    return tr, A0, A1, res.subs(steady)
+
+
+@lru_cache(maxsize=None)
+def rayleigh_rotating_check():
+    """The rotating-frame construction applied to the Rayleigh force gamma_0 V (1 - V^2/V_0^2) without delay.
+
+    Returns the characteristic polynomial in lambda (time in 1/omega, Omega = omega, R = V_0/omega,
+    Gamma = gamma_0/(m omega)) divided by its leading coefficient."""
+    vel, acc = _rotating_kinematics()
+    v2 = vel.dot(vel)
+    res = S.m * acc + S.kappa * sp.Matrix([q1, q2]) - S.gamma_0 * vel * (1 - v2 / S.V_0**2)
+    steady = {q1: S.V_0 / S.omega, q2: 0, p1: 0, p2: 0, a1: 0, a2: 0}
+    vals = {Omega: S.omega, S.kappa: S.m * S.omega**2}
+    res0 = res.subs(steady).subs(vals).applyfunc(sp.simplify)
+    if not all(e == 0 for e in res0):
+        raise RuntimeError(f"the Rayleigh orbit is not a steady state in the rotating frame: {res0}")
+    M2, M1, M0 = (res.jacobian(v).subs(steady).subs(vals) for v in ([a1, a2], [p1, p2], [q1, q2]))
+    L = sp.Symbol("L")
+    det = sp.expand((M2 * L**2 + M1 * L + M0).det())
+    # time in 1/omega: L = lambda omega; gamma_0 = Gamma m omega
+    poly = sp.expand(det.subs(L, S.lam * S.omega).subs(S.gamma_0, S.Gamma * S.m * S.omega))
+    p = sp.Poly(poly, S.lam)
+    return sp.expand(p.monic().as_expr())
+
+
+# --- derivation entry ------------------------------------------------------------------------
+
+@lru_cache(maxsize=None)
+def derive() -> dict[str, Derived]:
+    from .propulsion import derive as derive_appendix
+    tr, F = _force_trace()
+    Fsym = sp.Matrix(sp.symbols("F_x F_y", real=True))
+    force = Derived("one-bounce-force", "Appendix premise, F_wave = -C grad h at the drop, untruncated",
+                    sp.Eq(Fsym, F), tuple(tr.steps), None, ("wave-force",))
+
+    # free walking: Delta = V T_F e, dV/dt = 0, no well
+    th = sp.Symbol("theta", real=True)
+    e = sp.Matrix([sp.cos(th), sp.sin(th)])
+    Ffree = F.subs({xd: x - S.V * S.T_F * e[0], yd: y - S.V * S.T_F * e[1]}, simultaneous=True)
+    tang = sp.simplify(sp.trigsimp(Ffree.dot(e)))
+    free_eq = sp.Eq(S.mu_0 * S.V, tang)
+    exact = derive_appendix()["free-speed-exact"].equation.subs(S.C, Ch_0 / S.h_0)
+    tr_free = Trace(list(tr.steps))
+    tr_free.record("substitute", "uniform walking r(t) - r(t - T_F) = V T_F (cos theta, sin theta), kappa = 0, "
+                   "dV/dt = 0: tangential balance", free_eq)
+    free = Derived("one-bounce-free-speed", "Appendix: the free walking speed of the one-bounce model", free_eq,
+                   tuple(tr_free.steps),
+                   compare(free_eq, exact, "identical to the appendix's untruncated balance (free-speed-exact)"),
+                   ("one-bounce-force", "free-speed-exact"))
+
+    trb, rad, tan = orbit_balances()
+    bal = Derived("one-bounce-orbit-balance", "circular orbit of the one-bounce model: radial and tangential balances",
+                  sp.Eq(sp.Matrix(sp.symbols("f_r f_theta")), sp.Matrix([rad, tan])), tuple(trb.steps), None,
+                  ("one-bounce-force",))
+    trf, freq, radius = orbit_relations()
+    # the short-memory form: with no radial wave force (tan -> 0) the Rayleigh balance kappa = m Omega^2
+    rayleigh_limit = sp.limit(freq.rhs.subs(S.T_F, 0), S.T_F, 0)
+    fr = Derived("one-bounce-orbital-frequency", "beyond the paper: kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2)",
+                 freq, tuple(trf.steps),
+                 compare(sp.Eq(S.kappa, rayleigh_limit), sp.Eq(S.kappa, S.m * Omega**2),
+                         "at T_F = 0 the relation is the Rayleigh orbit's kappa = m Omega^2 (Omega = omega)"),
+                 ("one-bounce-orbit-balance",))
+    rr = Derived("one-bounce-orbit-radius", "beyond the paper: tangential balance fixes R given Omega",
+                 radius, tuple(trf.steps), None, ("one-bounce-orbit-balance",))
+
+    rel, series = short_memory_prefactor()
+    trp = Trace(list(trf.steps))
+    trp.record("substitute", "kappa = m omega^2, eps = omega T_F, Omega T_F = eps/a, nu = mu_0 T_F/m", sp.Eq(rel, 0))
+    trp.record("series", "a = a_0 + a_2 eps^2 + a_4 eps^4, solved order by order", series)
+    # no printed form: the paper gives a ~ 1.2 as a measurement (the ledger's orbit-prefactor); the
+    # leading term sqrt(1 + nu/2) reads as an added mass m + mu_0 T_F/2 in the radial balance
+    pref = Derived("orbit-prefactor-short-memory", "Sec. II B, a = R omega/V: one-bounce model, short memory",
+                   sp.Eq(a_pref, series), tuple(trp.steps), None, ("one-bounce-orbital-frequency",))
+    cal = calibration()
+    trc = Trace()
+    trc.premise("appendix: -mu_0 V_0 + Ch_0 k_F J_1(z) = 0 and gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0, z = k_F V_0 T_F",
+                sp.Tuple(S.gamma_0, S.z))
+    trc.record("solve", "for mu_0 and Ch_0", sp.Tuple(*[sp.Eq(k, v) for k, v in cal.items()]))
+    calib = Derived("one-bounce-calibration", "T_V = m/gamma_0 and V_0 fix mu_0 and C h_0",
+                    sp.Eq(sp.Matrix([S.mu_0, Ch_0]), sp.Matrix([cal[S.mu_0], cal[Ch_0]])), tuple(trc.steps), None,
+                    ("free-speed-exact", "gamma0"))
+
+    trl, A0, A1, steady = linearised_delay_system()
+    ray = rayleigh_rotating_check()
+    from .floquet import derive_polynomial
+    _, fpoly = derive_polynomial()
+    _, res_rot = rotating_frame()
+    vel, acc = _rotating_kinematics()
+    lhs_rot = S.m * acc + S.kappa * sp.Matrix([q1, q2]) + S.mu_0 * vel
+    chord = sp.Matrix([q1, q2]) - _rot(-Omega * S.T_F) * sp.Matrix([qd1, qd2])
+    rhs_rot = wave_force().subs({xd: x - chord[0], yd: y - chord[1]}, simultaneous=True).subs({x: 0, y: 0})
+    if not all(is_zero(e) for e in (lhs_rot - rhs_rot - res_rot)):
+        raise RuntimeError("rotating-frame equation does not match its residual")
+    rot_eq = sp.Eq(lhs_rot, rhs_rot)
+    lin = Derived("one-bounce-linearisation", "beyond the paper: s' = A_0 s + A_1 s(t - T_F) about the orbit, "
+                  "rotating frame (the delay equation in the frame of the orbit; A_0, A_1 in the steps)", rot_eq,
+                  tuple(trl.steps),
+                  compare(sp.Eq(sp.Symbol("P"), ray), sp.Eq(sp.Symbol("P"), sp.expand(fpoly.lhs)),
+                          "the same rotating-frame linearisation of the Rayleigh force gives the Floquet "
+                          "polynomial lambda (lambda^3 + 2 Gamma lambda^2 + 4 lambda + 4 Gamma)"),
+                  ("one-bounce-orbit-balance", "characteristic-polynomial"))
+    return {d.label: d for d in (force, free, bal, fr, rr, pref, calib, lin)}
+
+
+# --- numbers (mpmath, from the derived forms) -------------------------------------------------
+
+@lru_cache(maxsize=None)
+def _orbit_functions():
+    _, freq, radius = orbit_relations()
+    kap = sp.lambdify((Omega,) + PARAMS, freq.rhs, modules="mpmath")
+    rad = sp.lambdify((R, Omega) + PARAMS, radius.lhs - radius.rhs, modules="mpmath")
+    return kap, rad
+
+
+def orbit(m, mu_0, Ch_0_, k_F, T_F, kappa, dps: int = 30):
+    """(R, Omega, V) as floats; see `orbit_mp`."""
+    return tuple(float(v) for v in orbit_mp(m, mu_0, Ch_0_, k_F, T_F, kappa, dps))
+
+
+def orbit_mp(m, mu_0, Ch_0_, k_F, T_F, kappa, dps: int = 30):
+    """(R, Omega, V) of the walking circular orbit for the given SI parameters (mpmath roots).
+
+    Omega: the root in (0, pi/T_F) of kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2) (increasing
+    in Omega, so unique). R: the root on the first lobe of the tangential balance, 2 k_F R sin(psi)
+    in (0, j_{1,1}) (the branch continued from free walking). ParameterError when that lobe has no
+    root: the drop cannot walk on an orbit of that frequency."""
+    kap, rad = _orbit_functions()
+    p = [mpmath.mpf(v) for v in (m, mu_0, Ch_0_, k_F, T_F, kappa)]
+    with mpmath.workdps(dps):
+        # tan x >= x gives Omega <= omega/sqrt(1 + nu/2) < pi/T_F; halve down to a lower bracket
+        hi = min(mpmath.sqrt(p[5] / p[0]) / mpmath.sqrt(1 + p[1] * p[4] / (2 * p[0])),
+                 mpmath.pi / p[4] * (1 - mpmath.mpf("1e-20")))
+        g = lambda w: kap(w, *p) - p[5]
+        lo = hi / 2
+        while g(lo) > 0:
+            lo /= 2
+        W = _bracketed_root(g, lo, hi)
+        s = mpmath.sin(W * p[4] / 2)
+        r_max = mpmath.besseljzero(1, 1) / (2 * p[3] * s)
+        f = lambda r: rad(r, W, *p)
+        r_lo, r_hi = r_max * mpmath.mpf("1e-12"), r_max * (1 - mpmath.mpf("1e-15"))
+        if not (f(r_lo) < 0 < f(r_hi)):
+            raise ParameterError(f"kappa={float(kappa)!r}: no walking orbit; the wave force cannot sustain "
+                                 f"orbital motion at Omega = {float(W):.6g} rad/s (need mu_0 Omega < "
+                                 f"Ch_0 k_F^2 sin(Omega T_F)/2)")
+        Rr = _bracketed_root(f, r_lo, r_hi)
+        return Rr, W, Rr * W
+
+
+def _bracketed_root(f, lo, hi):
+    """Root of f in [lo, hi] with f(lo) <= 0 <= f(hi): bisection to a relative bracket of 1e-6, then
+    the secant method (mpmath) from the bracket ends, checked to stay inside it."""
+    while hi - lo > mpmath.mpf("1e-6") * hi:
+        mid = (lo + hi) / 2
+        if f(mid) > 0:
+            hi = mid
+        else:
+            lo = mid
+    root = mpmath.findroot(f, (lo, hi), solver="secant")
+    if not lo - (hi - lo) <= root <= hi + (hi - lo):
+        raise RuntimeError(f"root polishing left the bracket [{lo}, {hi}]: {root}")
+    return root
+
+
+@lru_cache(maxsize=None)
+def linear_matrices():
+    """Generated (R, Omega, m, mu_0, Ch_0, k_F, T_F, kappa) -> (A_0, A_1) as nested lists (numpy back end)."""
+    _, A0, A1, _ = linearised_delay_system()
+    f0 = sp.lambdify((R, Omega) + PARAMS, A0, modules=["numpy", "scipy"], cse=True)
+    f1 = sp.lambdify((R, Omega) + PARAMS, A1, modules=["numpy", "scipy"], cse=True)
+    return f0, f1
+
+
+@lru_cache(maxsize=None)
+def _linear_matrices_mp():
+    _, A0, A1, _ = linearised_delay_system()
+    return (sp.lambdify((R, Omega) + PARAMS, A0, modules="mpmath"),
+            sp.lambdify((R, Omega) + PARAMS, A1, modules="mpmath"))
+
+
+def characteristic_determinant(params, dps: int = 30):
+    """lambda -> det(lambda I - A_0 - A_1 e^{-lambda T_F}) at the walking orbit, in mpmath at `dps` digits.
+
+    A_0 + A_1 nearly cancel at the orbit (their sum is O(Omega^2), their entries O(mu_0/(m T_F))), so
+    roots near 0 need the matrices at more than double precision; the orbit is solved at the same
+    precision. Returns (function, (R, Omega))."""
+    f0, f1 = _linear_matrices_mp()
+    with mpmath.workdps(dps):
+        p = [mpmath.mpf(v) for v in params]
+        Rr, W, _ = orbit_mp(*params, dps=dps)
+        M0 = mpmath.matrix(f0(Rr, W, *p))
+        M1 = mpmath.matrix(f1(Rr, W, *p))
+    T = p[4]
+
+    def det(lam):
+        with mpmath.workdps(dps):
+            return mpmath.det(lam * mpmath.eye(4) - M0 - M1 * mpmath.exp(-lam * T))
+    return det, (Rr, W)
+
+
+@lru_cache(maxsize=None)
+def calibration_functions():
+    """Generated (gamma_0, z, k_F, T_F) -> (mu_0, Ch_0) (mpmath)."""
+    cal = calibration()
+    args = (S.gamma_0, S.z, S.k_F, S.T_F)
+    return (sp.lambdify(args, cal[S.mu_0], modules="mpmath"), sp.lambdify(args, cal[Ch_0], modules="mpmath"))
+
+
+@lru_cache(maxsize=None)
+def prefactor_function():
+    """Generated (nu, eps) -> a from the short-memory series (numpy)."""
+    _, series = short_memory_prefactor()
+    return sp.lambdify((nu, S.eps), series, modules="numpy")
