@@ -1,0 +1,313 @@
+"""The one-bounce delay model in SI units, and its Rayleigh twin built from the appendix's gamma_0 and V_0.
+
+Conventions
+-----------
+* SI units throughout: lengths in m, times in s, Omega in rad/s (angular), forces in N.
+* State of the delay model: s = (x, y, v_x, v_y); history: s(t) for t <= 0 (only r(t - T_F) enters).
+* Characteristic roots lambda [1/s] are those of the linearisation about the orbit in the frame
+  rotating with it; lambda = 0 is the rotation (phase) mode. A root appears in x(t) at the
+  frequencies |Omega +- Im lambda|; `tones` gives |1 + Im lambda/Omega| for each root, in units of the
+  orbital angular frequency (both signs of Im lambda are present, as roots of a real system pair up).
+* The Rayleigh twin: gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 and V_0 from the appendix's cubic truncation
+  (derived forms, with the chain-rule k_F), T_V = m/gamma_0, the same omega = sqrt(kappa/m). Its orbit
+  is R = V_0/omega, Omega = omega, and its roots are omega times those of
+  lambda (lambda^3 + 2 Gamma lambda^2 + 4 lambda + 4 Gamma), Gamma = 1/(omega T_V).
+
+Defaults (`WalkerParameters.paper`)
+-----------------------------------
+The paper gives T_F = 0.025 s, lambda_F = 4.75 mm, the drop diameter D = 600 um, V_0 = 10 mm/s,
+T_V = 0.14 s and Gamma = 25.5 (Fig. 2(b)); it gives neither m, mu_0 nor C h_0. The mass is
+rho pi D^3/6 with rho = 950 kg/m^3 (20 cSt silicone oil; an assumption: the paper only gives the
+viscosity). mu_0 and C h_0 then follow from T_V = m/gamma_0 and an exact free speed V_0
+(`theory.onebounce.calibration`); kappa = m omega^2 with omega = 1/(Gamma T_V). Orbit radii, frequencies
+and prefactors do not depend on rho (only the forces scale with m).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import mpmath
+import numpy as np
+import sympy as sp
+
+from rayleigh_walker.numerics.dde_spectrum import rightmost_roots
+from rayleigh_walker.numerics.delay import DelayTrajectory, integrate_dde
+from rayleigh_walker.theory import floquet, onebounce as ob, propulsion
+from rayleigh_walker.theory import symbols as S
+from rayleigh_walker.theory.validation import ParameterError, finite_real
+
+PAPER = {"drop_diameter": 600e-6, "density": 950.0, "T_V": 0.14, "V_0": 0.010, "lambda_F": 4.75e-3,
+         "T_F": 0.025, "Gamma": 25.5}
+
+#: (field, CLI option, unit) of each parameter, for messages
+FIELDS = (("m", "--mass", "kg"), ("mu_0", "--drag", "kg/s"), ("Ch_0", "--wave-coupling", "N"),
+          ("k_F", "--k-faraday", "1/m"), ("T_F", "--t-faraday", "s"), ("kappa", "--kappa", "N/m"))
+
+
+@lru_cache(maxsize=None)
+def _gamma0_function():
+    g0 = propulsion.derive()["gamma0"].rhs.subs(S.C, ob.Ch_0 / S.h_0)
+    return sp.lambdify((ob.Ch_0, S.k_F, S.T_F, S.mu_0), g0, modules="math")
+
+
+@dataclass(frozen=True)
+class WalkerParameters:
+    """m [kg], mu_0 [kg/s], Ch_0 = C h_0 [N], k_F [1/m], T_F [s], kappa [N/m]; all finite and > 0,
+    and the drop must walk: gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 > 0."""
+
+    m: float
+    mu_0: float
+    Ch_0: float
+    k_F: float
+    T_F: float
+    kappa: float
+
+    def __post_init__(self):
+        for name, option, unit in FIELDS:
+            object.__setattr__(self, name, finite_real(f"{option.lstrip('-')} ({name})", getattr(self, name),
+                                                       positive=True, unit=unit))
+        g0 = self.gamma_0
+        if not g0 > 0:
+            limit = self.Ch_0 * self.k_F**2 * self.T_F / 2
+            raise ParameterError(f"drag (mu_0)={self.mu_0!r}: no walking state; gamma_0 = C h_0 k_F^2 T_F/2 - mu_0 "
+                                 f"= {g0:.4g} kg/s; allowed: mu_0 < C h_0 k_F^2 T_F/2 = {limit:.6g} kg/s")
+
+    # --- derived numbers ---
+    @property
+    def gamma_0(self) -> float:
+        return float(_gamma0_function()(self.Ch_0, self.k_F, self.T_F, self.mu_0))
+
+    @property
+    def omega(self) -> float:
+        return math.sqrt(self.kappa / self.m)
+
+    @property
+    def T_V(self) -> float:
+        return self.m / self.gamma_0
+
+    @property
+    def Gamma(self) -> float:
+        return 1.0 / (self.omega * self.T_V)
+
+    @property
+    def V_free(self) -> float:
+        """Exact free speed of the untruncated force (mpmath root)."""
+        return propulsion.exact_free_speed(self.Ch_0, 1.0, self.k_F, self.T_F, self.mu_0)
+
+    @property
+    def V_0(self) -> float:
+        """The appendix's V_0 (cubic truncation), the Rayleigh twin's speed."""
+        return propulsion.truncated_free_speed(self.Ch_0, 1.0, self.k_F, self.T_F, self.mu_0)
+
+    @property
+    def nu(self) -> float:
+        """mu_0 T_F/m: the last bounce's delay in units of the drag time."""
+        return self.mu_0 * self.T_F / self.m
+
+    @property
+    def eps(self) -> float:
+        """omega T_F = V_0 T_F/(V_0/omega): the memory length over the Rayleigh orbit radius."""
+        return self.omega * self.T_F
+
+    def values(self) -> tuple:
+        return (self.m, self.mu_0, self.Ch_0, self.k_F, self.T_F, self.kappa)
+
+    def as_dict(self) -> dict:
+        return {name: getattr(self, name) for name, _, _ in FIELDS}
+
+    @classmethod
+    def calibrated(cls, m: float, T_V: float, V_0: float, k_F: float, T_F: float, kappa: float):
+        """mu_0 and Ch_0 such that m/gamma_0 = T_V and the exact free speed is V_0."""
+        m, T_V, V_0 = (finite_real(n, v, positive=True, unit=u) for n, v, u in
+                       (("mass", m, "kg"), ("T_V", T_V, "s"), ("V_0", V_0, "m/s")))
+        k_F, T_F = finite_real("k_F", k_F, positive=True, unit="1/m"), finite_real("T_F", T_F, positive=True, unit="s")
+        z = k_F * V_0 * T_F
+        if not z < 3.8317:
+            raise ParameterError(f"V_0={V_0!r}: k_F V_0 T_F = {z:.4g}; allowed: below j_1,1 = 3.8317 (first lobe of J_1)")
+        fmu, fch = ob.calibration_functions()
+        g0 = m / T_V
+        return cls(m, float(fmu(g0, z, k_F, T_F)), float(fch(g0, z, k_F, T_F)), k_F, T_F, kappa)
+
+    @classmethod
+    def paper(cls, Gamma: float | None = None, kappa: float | None = None, **over):
+        """The paper's drop (see the module docstring); kappa from Gamma = 25.5 unless given."""
+        P = {**PAPER, **over}
+        m = P["density"] * math.pi * P["drop_diameter"] ** 3 / 6
+        if kappa is None:
+            G = finite_real("Gamma", PAPER["Gamma"] if Gamma is None else Gamma, positive=True)
+            kappa = m / (G * P["T_V"]) ** 2
+        return cls.calibrated(m, P["T_V"], P["V_0"], 2 * math.pi / P["lambda_F"], P["T_F"], kappa)
+
+    @classmethod
+    def memory_path(cls, eps: float, Gamma: float = PAPER["Gamma"], base: "WalkerParameters | None" = None):
+        """The walker of `base` (default: the paper's) with its memory length scaled: T_F = eps/omega and
+        k_F = z/(V_0 T_F), keeping m, T_V, the exact V_0, z = k_F V_0 T_F and Gamma fixed."""
+        b = base or cls.paper()
+        e = finite_real("eps", eps, positive=True)
+        V = b.V_free
+        z = b.k_F * V * b.T_F
+        omega = 1.0 / (finite_real("Gamma", Gamma, positive=True) * b.T_V)
+        T_F = e / omega
+        if not e < math.pi:
+            raise ParameterError(f"eps={eps!r}: allowed: omega T_F < pi")
+        return cls.calibrated(b.m, b.T_V, V, z / (V * T_F), T_F, b.m * omega**2)
+
+
+@dataclass(frozen=True)
+class Orbit:
+    """A circular orbit and its linear stability (SI). roots: rotating-frame characteristic roots [1/s],
+    rightmost first; neutral: the root taken as the rotation mode."""
+
+    model: str
+    radius: float
+    orbital_frequency: float
+    speed: float
+    stable: bool
+    roots: np.ndarray
+    neutral: complex
+    root_residual: float = 0.0      # largest |polished - double-precision root|/Omega
+    params: WalkerParameters | None = field(default=None, compare=False)
+
+    def as_json(self) -> dict:
+        return {"radius": self.radius, "orbital_frequency": self.orbital_frequency, "speed": self.speed,
+                "stable": bool(self.stable)}
+
+    @property
+    def nonneutral(self) -> np.ndarray:
+        return np.array([r for r in self.roots if r != self.neutral])
+
+    @property
+    def slowest_rate(self) -> float:
+        """min over the non-neutral roots of -Re lambda [1/s] (the asymptotic convergence rate)."""
+        return float(np.min(-self.nonneutral.real))
+
+    def tones(self) -> np.ndarray:
+        """|1 + Im lambda/Omega| of each non-neutral root: its frequency in x(t), in units of Omega."""
+        return np.abs(1 + self.nonneutral.imag / self.orbital_frequency)
+
+
+def _split_neutral(roots, scale):
+    k = int(np.argmin(np.abs(roots)))
+    if abs(roots[k]) > 1e-6 * scale:
+        raise RuntimeError(f"no rotation mode among the roots: smallest |lambda| = {abs(roots[k]):.3g} 1/s")
+    others = np.delete(roots, k)
+    return roots[k], bool(np.all(others.real < 0))
+
+
+def _refine(det, guesses, scale: float, dps: int = 30):
+    """Polish float roots on the mpmath characteristic determinant: secant in x = lambda/scale from each
+    guess, to a relative step of 10^(-dps/2)."""
+    out = []
+    with mpmath.workdps(dps):
+        s = mpmath.mpf(scale)
+        f = lambda xx: det(xx * s)
+        for g in guesses:
+            x0 = mpmath.mpc(g) / s
+            tol = (mpmath.mpf(10) ** (-dps // 2) * max(1, abs(x0))) ** 2
+            out.append(complex(mpmath.findroot(f, x0, tol=tol, verify=False) * s))
+    return np.array(out)
+
+
+def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
+    """The walking orbit of the delay model (derived balances, mpmath) and its rightmost roots.
+
+    The roots: pseudospectral candidates (numerics.dde_spectrum, double precision), each polished on
+    the determinant of the characteristic matrix at 30 digits (theory.onebounce); the matrices'
+    entries nearly cancel at small lambda, so double precision alone leaves the rotation mode at
+    ~1e-8 Omega. root_residual records the largest |polished - candidate|/Omega."""
+    R, W, V = ob.orbit(*p.values())
+    f0, f1 = ob.linear_matrices()
+    A0 = np.array(f0(R, W, *p.values()), dtype=float)
+    A1 = np.array(f1(R, W, *p.values()), dtype=float)
+    cr = rightmost_roots(A0, A1, p.T_F, count=count, N=64)   # candidates only: polished below
+    det, _ = ob.characteristic_determinant(p.values())
+    roots = _refine(det, cr.roots, W)
+    moved = np.abs(roots - cr.roots) / np.maximum(np.abs(cr.roots), W)
+    gaps = np.abs(roots[:, None] - roots[None, :])
+    gaps[np.diag_indices(len(roots))] = np.inf
+    if np.max(moved) > 1e-2 or np.min(gaps) < 1e-9 * W:
+        raise RuntimeError(f"polishing the characteristic roots failed: moved by up to {np.max(moved):.3g} "
+                           f"(relative), closest pair {np.min(gaps) / W:.3g} Omega apart")
+    change = float(np.max(np.abs(roots - cr.roots))) / W
+    roots = roots[np.lexsort((roots.imag, -roots.real))]
+    neutral, stable = _split_neutral(roots, W)
+    return Orbit("one-bounce", R, W, V, stable, roots, neutral, change, p)
+
+
+@lru_cache(maxsize=None)
+def _rayleigh_cubic():
+    Q = floquet.cubic_factor()
+    coeffs = [Q.coeff_monomial(S.lam**k) for k in (3, 2, 1, 0)]
+    return sp.lambdify(S.Gamma, coeffs, modules="math")
+
+
+def rayleigh_orbit(p: WalkerParameters) -> Orbit:
+    """The Rayleigh twin's orbit R = V_0/omega, Omega = omega, and its roots omega lambda."""
+    w, G = p.omega, p.Gamma
+    lam = np.roots(np.array(_rayleigh_cubic()(G), dtype=float)) * w
+    roots = np.concatenate([[0.0], lam]).astype(complex)
+    roots = roots[np.lexsort((roots.imag, -roots.real))]
+    neutral, stable = _split_neutral(roots, w)
+    return Orbit("rayleigh", p.V_0 / w, w, p.V_0, stable, roots, neutral, 0.0, p)
+
+
+def orbit(p: WalkerParameters, model: str = "one-bounce") -> Orbit:
+    if model == "one-bounce":
+        return one_bounce_orbit(p)
+    if model == "rayleigh":
+        return rayleigh_orbit(p)
+    raise ParameterError(f"model={model!r}: allowed: 'rayleigh', 'one-bounce'")
+
+
+# --- integration --------------------------------------------------------------------------------
+
+def circle_history(R: float, Omega: float, phase: float = 0.0):
+    """t -> (x, y, v_x, v_y) on the circle of radius R at angular frequency Omega (anticlockwise)."""
+    def h(t):
+        c, s = math.cos(Omega * t + phase), math.sin(Omega * t + phase)
+        return np.array([R * c, R * s, -R * Omega * s, R * Omega * c])
+    return h
+
+
+@lru_cache(maxsize=None)
+def _rhs():
+    return ob.rhs("math")
+
+
+def integrate(p: WalkerParameters, history, t_max: float, t_eval=None, rtol: float = 1e-9,
+              error_estimate: bool = True, progress=None) -> DelayTrajectory:
+    """The delay model from `history` (t -> s for t <= 0) to t_max [s], method of steps (numerics.delay).
+
+    error_estimate: also run at 1e-3 rtol and report the difference (doubles the cost; with short
+    delays each interval is often one step at either tolerance, and the estimate then says little).
+
+    atol per component: rtol/k_F for positions (the chord |Delta| ~ V T_F, a difference of two
+    positions, keeps a relative accuracy ~ rtol/(k_F V T_F)), rtol V for velocities."""
+    f = _rhs()
+    vals = p.values()
+    V = p.V_free
+    atol = np.array([rtol / p.k_F, rtol / p.k_F, rtol * V, rtol * V])
+
+    def rhs(_t, s, sd):
+        return f(s[0], s[1], s[2], s[3], sd[0], sd[1], *vals)
+
+    return integrate_dde(rhs, history, p.T_F, t_max, t_eval=t_eval, rtol=rtol, atol=atol,
+                         error_estimate=error_estimate, progress=progress)
+
+
+def integrate_rayleigh(p: WalkerParameters, initial, t_max: float, t_eval=None, rtol: float = 1e-10):
+    """The Rayleigh twin (Eq. (2) in SI) from initial = (x, y, v_x, v_y); returns (t, states (4, n)) in
+    the delay model's ordering."""
+    from rayleigh_walker.numerics.ode import integrate_physical
+    from rayleigh_walker.theory.model import Parameters
+    par = Parameters(V_0=p.V_0, T_V=p.T_V, omega=p.omega)
+    x, y, vx, vy = initial
+    tr = integrate_physical(par, (x, vx, y, vy), t_max, t_eval=t_eval, rtol=rtol, atol=rtol * 1e-3 * p.V_0 / p.omega)
+    st = tr.state
+    return tr.t, np.array([st[0], st[2], st[1], st[3]])
+
+
+def radius(states) -> np.ndarray:
+    return np.hypot(states[0], states[1])
