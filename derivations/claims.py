@@ -12,7 +12,7 @@ from importlib import import_module
 from typing import Callable
 
 VERDICTS = ("reproduced", "partly reproduced", "not reproduced")
-LEDGERS = ("ledger_foundation", "ledger_stability", "ledger_transients", "ledger_spectra")
+LEDGERS = ("ledger_foundation", "ledger_stability", "ledger_transients", "ledger_spectra", "ledger_onebounce")
 
 
 @dataclass(frozen=True)

@@ -61,7 +61,7 @@ def build_parser() -> Parser:
                epilog=CONVENTIONS)
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
-    names = ["model", "appendix", "energy", "orbits", "linearization", "floquet", "tones"]
+    names = ["model", "appendix", "energy", "orbits", "linearization", "floquet", "tones", "one-bounce"]
     d = sub.add_parser("derive", help="print or export the derived equations",
                        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=CONVENTIONS,
                        description="Derive the paper's equations with SymPy. NAME selects one derivation "
@@ -132,7 +132,44 @@ def build_parser() -> Parser:
     tn.add_argument("--order", type=_count("order", hi=ORDER_MAX), default=3, metavar="N",
                     help=f"expansion order, 1 <= N <= {ORDER_MAX} (default 3)")
     tn.add_argument("--json", action="store_true", help='print {"tones": [{"frequency", "decay", "order", "origin"}]}')
+    orbit_parser(sub)
     return p
+
+
+ORBIT_HELP = """The circular orbit of a walker in the harmonic well -kappa r, in SI units.
+
+models:
+  one-bounce  m dV/dt = -kappa r - mu_0 V - C grad h, h = h_0 J_0(k_F |x - r(t - T_F)|) at x = r(t):
+              the appendix's premise without its truncations (a delay equation). The orbit solves
+              kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2) and the tangential balance
+              mu_0 R Omega = C h_0 k_F J_1(2 k_F R sin(Omega T_F/2)) cos(Omega T_F/2).
+  rayleigh    Eq. (2) with the appendix's gamma_0 = C h_0 k_F^2 T_F/2 - mu_0 and V_0 (cubic
+              truncation), T_V = m/gamma_0: R = V_0/omega, Omega = omega = sqrt(kappa/m).
+
+output: radius R [m], orbital_frequency Omega [rad/s, angular], speed R Omega [m/s], stable: every
+characteristic root of the linearisation about the orbit (frame rotating with it) has Re < 0 except
+the rotation mode lambda = 0 (one-bounce: pseudospectral roots polished at 30 digits; rayleigh: the
+roots of lambda (lambda^3 + 2 Gamma lambda^2 + 4 lambda + 4 Gamma)).
+
+defaults: the paper's drop. T_F = 0.025 s and lambda_F = 4.75 mm (k_F = 2 pi/lambda_F), D = 600 um
+with rho = 950 kg/m^3 (assumed: the paper gives no density), mu_0 and C h_0 such that T_V = m/gamma_0
+= 0.14 s and the exact free speed is 10 mm/s, kappa = m omega^2 with Gamma = 1/(omega T_V) = 25.5.
+An option replaces that one number; the others keep their defaults (nothing is recalibrated).
+"""
+
+
+def orbit_parser(sub):
+    o = sub.add_parser("orbit", help="circular orbit of the one-bounce or the Rayleigh model (SI units)",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, description=ORBIT_HELP)
+    o.add_argument("--model", choices=["rayleigh", "one-bounce"], required=True,
+                   help="one-bounce delay model or its Rayleigh reduction")
+    for opt, field, unit in (("--mass", "m", "kg"), ("--drag", "mu_0", "kg/s"), ("--wave-coupling", "Ch_0", "N"),
+                             ("--k-faraday", "k_F", "1/m"), ("--t-faraday", "T_F", "s"), ("--kappa", "kappa", "N/m")):
+        o.add_argument(opt, dest=field, type=_positive(opt.lstrip("-")), default=None, metavar=opt[2:].upper(),
+                       help=f"{field} [{unit}] > 0" + (" (C h_0, the product; the wave force is -C grad h)"
+                                                       if field == "Ch_0" else ""))
+    o.add_argument("--json", action="store_true",
+                   help='print {"radius", "orbital_frequency", "speed", "stable"} (SI: m, rad/s, m/s)')
 
 
 #: ranges the commands are validated for (beyond them the cost or the double-precision arithmetic fails)
@@ -346,7 +383,27 @@ def cmd_tones(args) -> int:
     return 0
 
 
-COMMANDS = {"derive": cmd_derive, "reproduce": cmd_reproduce, "floquet": cmd_floquet, "transient": cmd_transient,
+def cmd_orbit(args) -> int:
+    from rayleigh_walker.numerics import onebounce as N
+    base = N.WalkerParameters.paper().as_dict()
+    given = {k: getattr(args, k) for k in base if getattr(args, k) is not None}
+    p = N.WalkerParameters(**{**base, **given})
+    o = N.orbit(p, args.model)
+    if args.json:
+        print(json.dumps(o.as_json(), indent=2))
+        return 0
+    print(f"{args.model} orbit: R = {o.radius:.6g} m, Omega = {o.orbital_frequency:.6g} rad/s, "
+          f"speed = {o.speed:.6g} m/s, {'stable' if o.stable else 'UNSTABLE'}")
+    print(f"  omega = sqrt(kappa/m) = {p.omega:.6g} rad/s, Gamma = {p.Gamma:.6g}, T_V = m/gamma_0 = {p.T_V:.6g} s, "
+          f"free speed {p.V_free:.6g} m/s (exact), V_0 = {p.V_0:.6g} m/s (cubic)")
+    print(f"  R omega/V_free = {o.radius * p.omega / p.V_free:.6g}; nu = mu_0 T_F/m = {p.nu:.4g}, "
+          f"eps = omega T_F = {p.eps:.4g}")
+    print("  rightmost roots lambda/Omega (rotating frame): " +
+          ", ".join(f"{r.real / o.orbital_frequency:+.6g}{r.imag / o.orbital_frequency:+.6g}i" for r in o.roots))
+    return 0
+
+
+COMMANDS = {"orbit": cmd_orbit, "derive": cmd_derive, "reproduce": cmd_reproduce, "floquet": cmd_floquet, "transient": cmd_transient,
             "spectrum": cmd_spectrum, "tones": cmd_tones}
 
 

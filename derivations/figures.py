@@ -232,3 +232,62 @@ def fig6ab(folder, **_):
     b.set_ylabel("phase (rad), smoothed in black")
     b.set_xlabel("f / f_0 (orbital angular frequency = 1)")
     return _save(fig, folder, "fig6ab_spectrum.png")
+
+
+#: the memory sweep of the one-bounce comparison: Gamma near Gamma_m (short transients) and Fig. 2(b)'s
+MEMORY_GAMMAS = (1.06, 25.5)
+MEMORY_TRANSIENT_EPS = (0.03, 0.1, 0.3)
+
+
+@figure("onebounce_vs_rayleigh.png")
+def fig_onebounce(folder, progress=None, **_):
+    """One-bounce delay model against its Rayleigh twin as the memory length eps = omega T_F grows:
+    radius, slowest convergence rate, f_1^+ (derived lines; integrated transients as markers), and one
+    transient of each model."""
+    from rayleigh_walker.numerics import memory
+    from rayleigh_walker.numerics.onebounce import PAPER
+
+    eps = np.logspace(-5, np.log10(0.5), 22)
+    fig, axs = plt.subplots(2, 2, figsize=(10, 7.5))
+    (ax_r, ax_k), (ax_f, ax_t) = axs
+    for G, colour in zip(MEMORY_GAMMAS, ("C0", "C1")):
+        pts = memory.memory_sweep(eps, G, progress=progress)
+        e = np.array([p.eps for p in pts])
+        ax_r.loglog(e, [p.radius_ratio for p in pts], color=colour, label=f"Gamma = {G}: derived orbit")
+        ax_r.loglog(e, [p.prefactor_series for p in pts], "--", color=colour, lw=0.8,
+                    label=f"Gamma = {G}: sqrt(1 + nu/2) + O(eps^2) series")
+        ax_k.semilogx(e, [p.rate_ratio for p in pts], color=colour, label=f"Gamma = {G}")
+        ax_f.semilogx(e, [p.tone_one_bounce for p in pts], color=colour, label=f"one-bounce, Gamma = {G}")
+        ax_f.semilogx(e, [p.tone_rayleigh for p in pts], ":", color=colour, label=f"Rayleigh, Gamma = {G}")
+        e_paper = PAPER["T_F"] / (G * PAPER["T_V"])
+        for ax in (ax_r, ax_k, ax_f):
+            ax.axvline(e_paper, color=colour, lw=0.6, alpha=0.6)
+    G = MEMORY_GAMMAS[0]
+    for i, e in enumerate(MEMORY_TRANSIENT_EPS):
+        _, tr = memory.transient_comparison(e, G)
+        a, b = tr["one-bounce"], tr["rayleigh"]
+        lab = "integrated transients" if i == 0 else None
+        ax_r.plot(e, a.final_radius / b.final_radius, "ko", mfc="none", label=lab)
+        ax_k.plot(e, a.rate / b.rate, "ko", mfc="none", label=lab)
+        ax_f.plot([e, e], [a.tone, b.tone], "ko", mfc="none", label=lab)
+    _, tr = memory.transient_comparison(MEMORY_TRANSIENT_EPS[1], G)
+    for name, m in tr.items():
+        ax_t.plot(m.t, m.r, lw=0.8, label=f"{name} (t in its own 1/Omega, r in its own R)")
+    ax_t.axhline(1, color="k", lw=0.5)
+    ax_t.set_xlim(0, 30)
+    ax_r.set_ylabel("R(one-bounce) / R(Rayleigh)")
+    ax_k.set_ylabel("slowest rate: one-bounce / Rayleigh")
+    ax_f.set_ylabel("f_1^+ (units of each model's Omega)")
+    for ax in (ax_r, ax_k, ax_f):
+        ax.set_xlabel("eps = omega T_F = V_0 T_F / (V_0/omega)")
+    ax_t.set_xlabel("Omega t")
+    ax_t.set_ylabel("r / R")
+    ax_t.set_title(f"switch kappa: 1.44 kappa -> kappa, eps = {MEMORY_TRANSIENT_EPS[1]}, Gamma = {G}", fontsize=9)
+    ax_r.set_title("radius (vertical lines: the paper's drop, T_F = 0.025 s)", fontsize=9)
+    ax_k.set_title("convergence rate (1/s)", fontsize=9)
+    ax_f.set_title("upper tone of the slow pair", fontsize=9)
+    for ax in axs.flat:
+        ax.legend(fontsize=7)
+    fig.suptitle("One-bounce pilot-wave model against the Rayleigh oscillator (same gamma_0, V_0, T_V = m/gamma_0)")
+    fig.tight_layout()
+    return _save(fig, folder, "onebounce_vs_rayleigh.png")

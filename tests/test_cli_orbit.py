@@ -1,0 +1,90 @@
+"""The `orbit` command: JSON in SI units, the two models, and one-line errors with exit status 2."""
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from rayleigh_walker.derivations.cli import main
+
+KEYS = {"radius", "orbital_frequency", "speed", "stable"}
+# a walker of round numbers (not the paper's calibration): gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 > 0
+WALKER = ["--mass", "1e-7", "--drag", "2e-6", "--wave-coupling", "1e-10", "--k-faraday", "1300",
+          "--t-faraday", "0.025", "--kappa", "4e-8"]
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", *args],
+                          capture_output=True, text=True, timeout=600)
+
+
+def orbit_json(capsys, *args):
+    assert main(["orbit", *args, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_orbit_json_has_exactly_the_four_si_keys_for_both_models(capsys):
+    for model in ("rayleigh", "one-bounce"):
+        out = orbit_json(capsys, "--model", model, *WALKER)
+        assert set(out) == KEYS
+        assert isinstance(out["stable"], bool)
+        assert out["speed"] == pytest.approx(out["radius"] * out["orbital_frequency"], rel=1e-12)
+
+
+def test_rayleigh_orbit_turns_at_the_well_frequency_and_one_bounce_slower(capsys):
+    omega = math.sqrt(4e-8 / 1e-7)
+    ray = orbit_json(capsys, "--model", "rayleigh", *WALKER)
+    one = orbit_json(capsys, "--model", "one-bounce", *WALKER)
+    assert ray["orbital_frequency"] == pytest.approx(omega, rel=1e-12)
+    # the radial wave force points outward: it lowers the frequency and widens the orbit
+    assert one["orbital_frequency"] < omega
+    assert one["radius"] > ray["radius"]
+    assert one["stable"] and ray["stable"]
+
+
+def test_orbit_frequency_relation_holds_for_the_one_bounce_output(capsys):
+    out = orbit_json(capsys, "--model", "one-bounce", *WALKER)
+    W = out["orbital_frequency"]
+    # kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2), written out here from the radial and tangential balances
+    assert 1e-7 * W**2 + 2e-6 * W * math.tan(W * 0.025 / 2) == pytest.approx(4e-8, rel=1e-10)
+
+
+def test_orbit_defaults_are_the_papers_drop(capsys):
+    out = orbit_json(capsys, "--model", "rayleigh")
+    # Gamma = 25.5 and T_V = 0.14 s: omega = 1/(Gamma T_V); V_0 within the cubic truncation of 10 mm/s
+    assert out["orbital_frequency"] == pytest.approx(1 / (25.5 * 0.14), rel=1e-12)
+    assert out["speed"] == pytest.approx(0.010, rel=5e-3)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--drag", "-1"], ["drag", "-1"]),
+    (["--drag", "nan"], ["drag", "nan"]),
+    (["--mass", "0"], ["mass", "0"]),
+    (["--kappa", "inf"], ["kappa", "inf"]),
+    (["--t-faraday", "abc"], ["t-faraday", "abc"]),
+    (["--drag", "1"], ["no walking state", "mu_0"]),
+    (["--kappa", "1000"], ["kappa", "no walking orbit"]),
+])
+def test_bad_orbit_parameters_get_one_line_and_exit_2(args, words):
+    r = run("orbit", "--model", "one-bounce", *args)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    for w in words:
+        assert w in lines[0]
+
+
+def test_unknown_model_and_missing_model_exit_2():
+    for args in (["--model", "bogus"], []):
+        r = run("orbit", *args)
+        assert r.returncode == 2 and "Traceback" not in r.stderr
+        assert "--model" in r.stderr
+
+
+def test_orbit_help_states_units_and_defaults():
+    r = run("orbit", "--help")
+    assert r.returncode == 0
+    for w in ("rad/s", "[m]", "kg/s", "600 um", "0.14 s", "25.5", "C h_0"):
+        assert w in r.stdout
