@@ -27,6 +27,7 @@ test: $(VENV)/.installed-test
 benchmark: $(VENV)/.installed
 	$(BIN)/python benchmarks/bench_derive.py
 	$(BIN)/python benchmarks/bench_floquet.py
+	$(BIN)/python benchmarks/bench_onebounce.py
 	$(BIN)/python benchmarks/bench_reproduce.py
 
 clean:

@@ -61,7 +61,7 @@ def build_parser() -> Parser:
                epilog=CONVENTIONS)
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
-    names = ["model", "appendix", "energy", "orbits", "linearization", "floquet", "tones", "one-bounce"]
+    names = ["model", "appendix", "energy", "orbits", "linearization", "floquet", "tones", "one-bounce", "rotating-frame"]
     d = sub.add_parser("derive", help="print or export the derived equations",
                        formatter_class=argparse.RawDescriptionHelpFormatter, epilog=CONVENTIONS,
                        description="Derive the paper's equations with SymPy. NAME selects one derivation "

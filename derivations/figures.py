@@ -247,7 +247,7 @@ def fig_onebounce(folder, progress=None, **_):
     from rayleigh_walker.numerics import memory
     from rayleigh_walker.numerics.onebounce import PAPER
 
-    eps = np.logspace(-5, np.log10(0.5), 22)
+    eps = np.logspace(-5, np.log10(0.5), 16)
     fig, axs = plt.subplots(2, 2, figsize=(10, 7.5))
     (ax_r, ax_k), (ax_f, ax_t) = axs
     for G, colour in zip(MEMORY_GAMMAS, ("C0", "C1")):

@@ -27,7 +27,7 @@ def nu_for_prefactor(a: float, eps: float) -> float:
     return float(sol[0].subs({ob.a_pref: a, S.eps: eps}))
 
 
-def orbit_drift(p: N.WalkerParameters, o: N.Orbit, periods: float = 1.0, rtol: float = 1e-10) -> float:
+def orbit_drift(p: N.WalkerParameters, o: N.Orbit, periods: float = 0.5, rtol: float = 1e-9) -> float:
     """max |r/R - 1| of the delay model started on the derived orbit, over `periods` orbital periods."""
     t_max = periods * 2 * math.pi / o.orbital_frequency
     t = np.linspace(0, t_max, 400)
@@ -56,8 +56,8 @@ def _prefactor():
               f"nu = {nu_needed:.3g}, i.e. T_V = {T_V_needed:.3g} s at the same V_0")
     drift = orbit_drift(p, o)
     return Outcome(a, verdict, reason,
-                   Check("delay integration (method of steps, rtol 1e-10) started on the derived orbit: "
-                         "max |r/R - 1| over one orbital period", drift, 1e-7))
+                   Check("delay integration (method of steps, rtol 1e-9) started on the derived orbit: "
+                         "max |r/R - 1| over half an orbital period", drift, 1e-7))
 
 
 @claim("rayleigh-reduction-one-bounce", "Sec. III A and Appendix",

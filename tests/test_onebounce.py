@@ -185,7 +185,8 @@ def test_derive_free_speed_and_rayleigh_rotating_frame_agree():
     free = d["one-bounce-free-speed"]
     assert free.comparison.agrees
     assert "free-speed-exact" in free.premises
-    assert d["one-bounce-linearisation"].comparison.agrees
+    from rayleigh_walker.theory import rotating_check
+    assert rotating_check.derive()["rotating-frame-rayleigh"].comparison.agrees
     # the force is differentiated from the Bessel field, not written (its value: the finite-difference test)
     assert [step.kind for step in d["one-bounce-force"].steps][:2] == ["premise", "differentiate"]
     # numeric twin of the free-speed balance: mu_0 V = Ch_0 k_F J_1(k_F T_F V)

@@ -259,6 +259,7 @@ S.LATEX_NAMES.update({p1: r"\dot q_1", p2: r"\dot q_2", a1: r"\ddot q_1", a2: r"
                       qd1: r"q_1(t - T_F)", qd2: r"q_2(t - T_F)"})
 
 
+@lru_cache(maxsize=None)
 def _rotating_kinematics():
     """Rot(-Omega t) d^k/dt^k [Rot(Omega t) q(t)] for k = 1, 2, with q, q', q'' as symbols."""
     t = S.t
@@ -404,9 +405,6 @@ def derive() -> dict[str, Derived]:
                     ("free-speed-exact", "gamma0"))
 
     trl, A0, A1, steady = linearised_delay_system()
-    ray = rayleigh_rotating_check()
-    from .floquet import derive_polynomial
-    _, fpoly = derive_polynomial()
     _, res_rot = rotating_frame()
     vel, acc = _rotating_kinematics()
     lhs_rot = S.m * acc + S.kappa * sp.Matrix([q1, q2]) + S.mu_0 * vel
@@ -417,11 +415,7 @@ def derive() -> dict[str, Derived]:
     rot_eq = sp.Eq(lhs_rot, rhs_rot)
     lin = Derived("one-bounce-linearisation", "beyond the paper: s' = A_0 s + A_1 s(t - T_F) about the orbit, "
                   "rotating frame (the delay equation in the frame of the orbit; A_0, A_1 in the steps)", rot_eq,
-                  tuple(trl.steps),
-                  compare(sp.Eq(sp.Symbol("P"), ray), sp.Eq(sp.Symbol("P"), sp.expand(fpoly.lhs)),
-                          "the same rotating-frame linearisation of the Rayleigh force gives the Floquet "
-                          "polynomial lambda (lambda^3 + 2 Gamma lambda^2 + 4 lambda + 4 Gamma)"),
-                  ("one-bounce-orbit-balance", "characteristic-polynomial"))
+                  tuple(trl.steps), None, ("one-bounce-orbit-balance", "rotating-frame-rayleigh"))
     return {d.label: d for d in (force, free, bal, fr, rr, pref, calib, lin)}
 
 

@@ -15,6 +15,7 @@ DERIVATIONS = {
     "floquet": "floquet",
     "tones": "tones",
     "one-bounce": "onebounce",
+    "rotating-frame": "rotating_check",
 }
 
 
@@ -39,8 +40,7 @@ def _cached(name: str) -> bool:
 
 
 #: derivations that need nothing of the linearisation chain (model -> linearization -> floquet ->
-#: tones; one-bounce re-derives only the Floquet polynomial, ~2 s); all_results() runs them in a
-#: second process when there is a second core
+#: tones -> rotating-frame); all_results() runs them in a second process when there is a second core
 INDEPENDENT = ("appendix", "energy", "orbits", "one-bounce")
 
 
