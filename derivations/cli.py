@@ -12,6 +12,11 @@ import os
 import sys
 import tempfile
 
+# the linear algebra here is on small matrices (4x4 to a few hundred): threaded BLAS only adds
+# contention, worst when reproduce and the derivations run a second process (set before numpy loads)
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 CONVENTIONS = """\
 conventions:
   units       dimensionless units of the paper's Eq. (3): time in 1/omega, lengths in V_0/omega,
@@ -163,7 +168,7 @@ def orbit_parser(sub):
                        formatter_class=argparse.RawDescriptionHelpFormatter, description=ORBIT_HELP)
     o.add_argument("--model", choices=["rayleigh", "one-bounce"], required=True,
                    help="one-bounce delay model or its Rayleigh reduction")
-    for opt, field, unit in (("--mass", "m", "kg"), ("--drag", "mu_0", "kg/s"), ("--wave-coupling", "Ch_0", "N"),
+    for opt, field, unit in (("--mass", "m", "kg"), ("--drag", "mu_0", "kg/s"), ("--wave-coupling", "Ch_0", "N m"),
                              ("--k-faraday", "k_F", "1/m"), ("--t-faraday", "T_F", "s"), ("--kappa", "kappa", "N/m")):
         o.add_argument(opt, dest=field, type=_positive(opt.lstrip("-")), default=None, metavar=opt[2:].upper(),
                        help=f"{field} [{unit}] > 0" + (" (C h_0, the product; the wave force is -C grad h)"

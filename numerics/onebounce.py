@@ -31,6 +31,7 @@ from functools import lru_cache
 import mpmath
 import numpy as np
 import sympy as sp
+from scipy.special import j1, jn_zeros
 
 from rayleigh_walker.numerics.dde_spectrum import rightmost_roots
 from rayleigh_walker.numerics.delay import DelayTrajectory, integrate_dde
@@ -42,7 +43,7 @@ PAPER = {"drop_diameter": 600e-6, "density": 950.0, "T_V": 0.14, "V_0": 0.010, "
          "T_F": 0.025, "Gamma": 25.5}
 
 #: (field, CLI option, unit) of each parameter, for messages
-FIELDS = (("m", "--mass", "kg"), ("mu_0", "--drag", "kg/s"), ("Ch_0", "--wave-coupling", "N"),
+FIELDS = (("m", "--mass", "kg"), ("mu_0", "--drag", "kg/s"), ("Ch_0", "--wave-coupling", "N m"),
           ("k_F", "--k-faraday", "1/m"), ("T_F", "--t-faraday", "s"), ("kappa", "--kappa", "N/m"))
 
 
@@ -54,8 +55,9 @@ def _gamma0_function():
 
 @dataclass(frozen=True)
 class WalkerParameters:
-    """m [kg], mu_0 [kg/s], Ch_0 = C h_0 [N], k_F [1/m], T_F [s], kappa [N/m]; all finite and > 0,
-    and the drop must walk: gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 > 0."""
+    """m [kg], mu_0 [kg/s], Ch_0 = C h_0 [N m], k_F [1/m], T_F [s], kappa [N/m]; all finite and > 0,
+    the drop must walk (gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 > 0), and the derived scales must stay
+    within double precision."""
 
     m: float
     mu_0: float
@@ -68,11 +70,31 @@ class WalkerParameters:
         for name, option, unit in FIELDS:
             object.__setattr__(self, name, finite_real(f"{option.lstrip('-')} ({name})", getattr(self, name),
                                                        positive=True, unit=unit))
-        g0 = self.gamma_0
+        try:
+            g0 = self.gamma_0
+        except ArithmeticError:
+            raise ParameterError(f"{self._given()}: gamma_0 = C h_0 k_F^2 T_F/2 - mu_0 overflows; allowed: "
+                                 "parameters whose derived scales lie within 1e-200 to 1e200") from None
         if not g0 > 0:
             limit = self.Ch_0 * self.k_F**2 * self.T_F / 2
             raise ParameterError(f"drag (mu_0)={self.mu_0!r}: no walking state; gamma_0 = C h_0 k_F^2 T_F/2 - mu_0 "
                                  f"= {g0:.4g} kg/s; allowed: mu_0 < C h_0 k_F^2 T_F/2 = {limit:.6g} kg/s")
+        def value(fn):
+            try:
+                with np.errstate(all="ignore"):
+                    return float(fn())
+            except (ArithmeticError, ValueError):
+                return math.inf
+        scales = {"gamma_0": g0, "omega": value(lambda: self.omega), "T_V": value(lambda: self.T_V),
+                  "Gamma": value(lambda: self.Gamma), "nu": value(lambda: self.nu),
+                  "k_F V_0 T_F": value(lambda: self.k_F * self.V_0 * self.T_F)}
+        bad = {k: v for k, v in scales.items() if not (math.isfinite(v) and 1e-200 < abs(v) < 1e200)}
+        if bad:
+            raise ParameterError(f"{self._given()}: give " + ", ".join(f"{k} = {v:.3g}" for k, v in bad.items()) +
+                                 "; allowed: parameters whose derived scales lie within 1e-200 to 1e200")
+
+    def _given(self) -> str:
+        return ", ".join(f"{opt}={getattr(self, f)!r}" for f, opt, _ in FIELDS)
 
     # --- derived numbers ---
     @property
@@ -124,8 +146,9 @@ class WalkerParameters:
                        (("mass", m, "kg"), ("T_V", T_V, "s"), ("V_0", V_0, "m/s")))
         k_F, T_F = finite_real("k_F", k_F, positive=True, unit="1/m"), finite_real("T_F", T_F, positive=True, unit="s")
         z = k_F * V_0 * T_F
-        if not z < 3.8317:
-            raise ParameterError(f"V_0={V_0!r}: k_F V_0 T_F = {z:.4g}; allowed: below j_1,1 = 3.8317 (first lobe of J_1)")
+        j11 = float(jn_zeros(1, 1)[0])
+        if not z < j11:
+            raise ParameterError(f"V_0={V_0!r}: k_F V_0 T_F = {z:.4g}; allowed: below j_1,1 = {j11:.5g} (first lobe of J_1)")
         fmu, fch = ob.calibration_functions()
         g0 = m / T_V
         return cls(m, float(fmu(g0, z, k_F, T_F)), float(fch(g0, z, k_F, T_F)), k_F, T_F, kappa)
@@ -176,7 +199,7 @@ class Orbit:
 
     @property
     def nonneutral(self) -> np.ndarray:
-        return np.array([r for r in self.roots if r != self.neutral])
+        return self.roots[np.abs(self.roots - self.neutral) > 1e-6 * self.orbital_frequency]
 
     @property
     def slowest_rate(self) -> float:
@@ -188,12 +211,12 @@ class Orbit:
         return np.abs(1 + self.nonneutral.imag / self.orbital_frequency)
 
 
-def _split_neutral(roots, scale):
-    k = int(np.argmin(np.abs(roots)))
-    if abs(roots[k]) > 1e-6 * scale:
-        raise RuntimeError(f"no rotation mode among the roots: smallest |lambda| = {abs(roots[k]):.3g} 1/s")
-    others = np.delete(roots, k)
-    return roots[k], bool(np.all(others.real < 0))
+def _split_neutral(roots, neutral, scale):
+    """(the rotation root, stable): stable when every other root has Re < 0. The rotation root is
+    polished from lambda = 0 separately, so it is known even when more than `count` roots lie to its
+    right (an unstable orbit)."""
+    others = roots[np.abs(roots - neutral) > 1e-6 * scale]
+    return neutral, bool(np.all(others.real < 0))
 
 
 def _refine(det, guesses, scale: float, dps: int = 30):
@@ -219,8 +242,12 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
     ~1e-8 Omega. root_residual records the largest |polished - candidate|/Omega."""
     R, W, V = ob.orbit(*p.values())
     f0, f1 = ob.linear_matrices()
-    A0 = np.array(f0(R, W, *p.values()), dtype=float)
-    A1 = np.array(f1(R, W, *p.values()), dtype=float)
+    with np.errstate(all="ignore"):
+        A0 = np.array(f0(R, W, *p.values()), dtype=float)
+        A1 = np.array(f1(R, W, *p.values()), dtype=float)
+    if not (np.all(np.isfinite(A0)) and np.all(np.isfinite(A1))):
+        raise ParameterError(f"{', '.join(f'{o}={getattr(p, f)!r}' for f, o, _ in FIELDS)}: the linearisation "
+                             "about the orbit overflows double precision; allowed: less extreme parameters")
     cr = rightmost_roots(A0, A1, p.T_F, count=count, N=64)   # candidates only: polished below
     det, _ = ob.characteristic_determinant(p.values())
     roots = _refine(det, cr.roots, W)
@@ -228,11 +255,17 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
     gaps = np.abs(roots[:, None] - roots[None, :])
     gaps[np.diag_indices(len(roots))] = np.inf
     if np.max(moved) > 1e-2 or np.min(gaps) < 1e-9 * W:
-        raise RuntimeError(f"polishing the characteristic roots failed: moved by up to {np.max(moved):.3g} "
-                           f"(relative), closest pair {np.min(gaps) / W:.3g} Omega apart")
+        raise RuntimeError(f"stability undecided: the double-precision roots are too poor to polish (moved by "
+                           f"{np.max(moved):.3g}, closest pair {np.min(gaps) / W:.3g} Omega apart) at mu_0/(m Omega) "
+                           f"= {p.mu_0 / (p.m * W):.3g}; known to work up to ~1e5")
     change = float(np.max(np.abs(roots - cr.roots))) / W
+    neutral = complex(_refine(det, [0.0], W)[0])
+    if abs(neutral) > 1e-12 * W:
+        raise RuntimeError(f"the rotation mode is not at lambda = 0: {neutral:.3g} 1/s")
+    near = np.abs(roots - neutral) <= 1e-6 * W
+    roots = np.append(roots[~near], neutral)
     roots = roots[np.lexsort((roots.imag, -roots.real))]
-    neutral, stable = _split_neutral(roots, W)
+    neutral, stable = _split_neutral(roots, neutral, W)
     return Orbit("one-bounce", R, W, V, stable, roots, neutral, change, p)
 
 
@@ -240,25 +273,34 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
 def _rayleigh_cubic():
     Q = floquet.cubic_factor()
     coeffs = [Q.coeff_monomial(S.lam**k) for k in (3, 2, 1, 0)]
-    return sp.lambdify(S.Gamma, coeffs, modules="math")
+    conds, _ = floquet.routh_hurwitz()
+    return sp.lambdify(S.Gamma, coeffs, modules="math"), sp.lambdify(S.Gamma, list(conds.values()), modules="math")
 
 
 def rayleigh_orbit(p: WalkerParameters) -> Orbit:
-    """The Rayleigh twin's orbit R = V_0/omega, Omega = omega, and its roots omega lambda."""
+    """The Rayleigh twin's orbit R = V_0/omega, Omega = omega, its roots omega lambda (numpy roots of the
+    derived cubic, plus the rotation mode), and stability from the Routh-Hurwitz conditions (exact;
+    the numerical roots lose it when Gamma is below ~1e-16)."""
     w, G = p.omega, p.Gamma
-    lam = np.roots(np.array(_rayleigh_cubic()(G), dtype=float)) * w
+    coeffs, conds = _rayleigh_cubic()
+    lam = np.roots(np.array(coeffs(G), dtype=float)) * w
     roots = np.concatenate([[0.0], lam]).astype(complex)
     roots = roots[np.lexsort((roots.imag, -roots.real))]
-    neutral, stable = _split_neutral(roots, w)
-    return Orbit("rayleigh", p.V_0 / w, w, p.V_0, stable, roots, neutral, 0.0, p)
+    stable = all(c > 0 for c in conds(G))
+    return Orbit("rayleigh", p.V_0 / w, w, p.V_0, stable, roots, 0j, 0.0, p)
 
 
 def orbit(p: WalkerParameters, model: str = "one-bounce") -> Orbit:
-    if model == "one-bounce":
-        return one_bounce_orbit(p)
-    if model == "rayleigh":
-        return rayleigh_orbit(p)
-    raise ParameterError(f"model={model!r}: allowed: 'rayleigh', 'one-bounce'")
+    """The orbit of `model` ('one-bounce' or 'rayleigh'); parameters whose arithmetic over- or
+    underflows on the way get a ParameterError naming them all."""
+    fn = {"one-bounce": one_bounce_orbit, "rayleigh": rayleigh_orbit}.get(model)
+    if fn is None:
+        raise ParameterError(f"model={model!r}: allowed: 'rayleigh', 'one-bounce'")
+    try:
+        return fn(p)
+    except ArithmeticError as err:
+        raise ParameterError(f"{p._given()}: the orbit's arithmetic fails ({type(err).__name__}); allowed: "
+                             "less extreme parameters") from None
 
 
 # --- integration --------------------------------------------------------------------------------
@@ -273,14 +315,21 @@ def circle_history(R: float, Omega: float, phase: float = 0.0):
 
 @lru_cache(maxsize=None)
 def _rhs():
-    return ob.rhs("math")
+    """The generated right-hand side for scalar arguments (math, scipy's j1): the delay integrator
+    calls it once per stage."""
+    mods = [{"besselj": lambda n, v: float(j1(v)) if n == 1 else _only_j1(n)}, "math"]
+    return sp.lambdify(ob.STATE + ob.DELAYED + ob.PARAMS, list(ob.model_equations()), modules=mods, cse=True)
+
+
+def _only_j1(n):
+    raise ValueError(f"besselj order {n}: the one-bounce force needs only J_1")
 
 
 def integrate(p: WalkerParameters, history, t_max: float, t_eval=None, rtol: float = 1e-9,
               error_estimate: bool = True, progress=None) -> DelayTrajectory:
     """The delay model from `history` (t -> s for t <= 0) to t_max [s], method of steps (numerics.delay).
 
-    error_estimate: also run at 1e-3 rtol and report the difference (doubles the cost; with short
+    error_estimate: also run at rtol x 1e-3 and report the difference (doubles the cost; with short
     delays each interval is often one step at either tolerance, and the estimate then says little).
 
     atol per component: rtol/k_F for positions (the chord |Delta| ~ V T_F, a difference of two

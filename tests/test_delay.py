@@ -236,8 +236,9 @@ def test_4000_intervals_4d():
 
     def f(t, s, sd):
         return A @ s + B @ sd
-    start = time.perf_counter()
     tr = integrate_dde(f, linear_history([1, 0, 0.5, 0], [0, 0, 0, 0]), 0.025, 100.0)
-    elapsed = time.perf_counter() - start
     assert tr.segments == 4000 and np.isfinite(tr.error_estimate) and tr.error_estimate < 100
-    assert elapsed < 60
+    # an independent method (RK45 instead of DOP853) agrees at the end; timing is for benchmarks/
+    other = integrate_dde(f, linear_history([1, 0, 0.5, 0], [0, 0, 0, 0]), 0.025, 100.0, method="RK45",
+                          rtol=1e-10, atol=1e-12, error_estimate=False)
+    assert np.abs(tr(100.0) - other(100.0)).max() < 1e-7

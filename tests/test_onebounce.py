@@ -492,3 +492,35 @@ def test_no_walking_orbit_exactly_beyond_the_tangential_balance_limit():
         ob.orbit(*replace(p, kappa=1.02 * kappa_c).values())
     R, W, _ = ob.orbit(*replace(p, kappa=0.98 * kappa_c).values())
     assert 0 < W < Wc and R > 0
+
+
+# --- an unstable orbit ------------------------------------------------------------------------------
+
+def test_unstable_orbit_is_reported_and_grows_at_the_rightmost_rate():
+    """Little drag (mu_0 = 3e-6 kg/s at the paper's other values): the derived orbit is unstable. Started
+    next to it, the delay model leaves it (|r/R - 1| from 1e-8 to above 1e-3 within 40/Re lambda)."""
+    base = nob.WalkerParameters.paper().as_dict()
+    p = nob.WalkerParameters(**{**base, "mu_0": 3e-6})
+    o = nob.one_bounce_orbit(p)
+    assert not o.stable
+    lam = o.roots[0]
+    assert lam.real > 0
+    t = np.linspace(0, 40 / lam.real, 20001)
+    # started on the circle 1e-8 wider (the same frequency): a perturbation of all modes
+    tr = nob.integrate(p, nob.circle_history(o.radius * (1 + 1e-8), o.orbital_frequency), t[-1], t_eval=t,
+                       rtol=1e-11, error_estimate=False)
+    dev = np.abs(np.hypot(tr.state[0], tr.state[1]) / o.radius - 1)
+    assert dev.max() > 1e-3                       # it does leave the orbit
+    # the same protocol for the stable paper's drop stays next to its orbit
+    q = nob.WalkerParameters.paper()
+    oq = nob.one_bounce_orbit(q)
+    assert oq.stable
+    tq = nob.integrate(q, nob.circle_history(oq.radius * (1 + 1e-8), oq.orbital_frequency), t[-1],
+                       t_eval=t, rtol=1e-11, error_estimate=False)
+    assert np.max(np.abs(np.hypot(tq.state[0], tq.state[1]) / oq.radius - 1)) < 1e-7
+
+
+def test_rayleigh_twin_is_stable_by_routh_hurwitz_even_where_roots_round_off():
+    base = nob.WalkerParameters.paper().as_dict()
+    for kappa in (1e-30, 8e-9, 1e10):
+        assert nob.rayleigh_orbit(nob.WalkerParameters(**{**base, "kappa": kappa})).stable

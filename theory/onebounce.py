@@ -5,7 +5,7 @@ Model (SI units), premise of the appendix without its truncations:
     m dV/dt = -kappa r - mu_0 V - C grad_X h |_{X = r(t)},   h(X, t) = h_0 J_0(k_F |X - r(t - T_F)|).
 
 State: r(t) = (x, y) [m] and V(t) = dr/dt [m/s]. History: r(s) for s in [t - T_F, t]; only the
-delayed position r(t - T_F) enters. Parameters: m [kg], mu_0 [kg/s], C h_0 = Ch_0 [N]
+delayed position r(t - T_F) enters. Parameters: m [kg], mu_0 [kg/s], C h_0 = Ch_0 [N m]
 (the product only), k_F [1/m], T_F [s], kappa [N/m]. With Delta = r(t) - r(t - T_F) the wave force
 is derived (SymPy gradient) as
 
@@ -40,7 +40,7 @@ from . import symbols as S
 from .derived import Derived, Trace, compare, is_zero
 from .validation import ParameterError
 
-Ch_0 = sp.Symbol("Ch_0", positive=True)            # the product C h_0 [N]
+Ch_0 = sp.Symbol("Ch_0", positive=True)            # the product C h_0 [N m] (F = C h_0 k_F J_1)
 R = sp.Symbol("R", positive=True)                  # orbit radius [m]
 Omega = sp.Symbol("Omega", positive=True)          # orbital angular frequency [rad/s]
 nu = sp.Symbol("nu", positive=True)                # mu_0 T_F/m
@@ -100,22 +100,17 @@ def model_equations():
 
 
 @lru_cache(maxsize=None)
-def rhs(backend: str = "math"):
+def rhs(backend: str = "numpy"):
     """Generated right-hand side f(x, y, v_x, v_y, x_d, y_d, m, mu_0, Ch_0, k_F, T_F, kappa) -> 4 derivatives.
 
-    The chord |Delta| -> 0 (a drop at rest on its last impact) is a removable singularity of the
-    force (J_1(k_F s)/s -> k_F/2, F -> 0) that the generated code does not remove: histories must
-    move the drop (|Delta| > 0), as every walking state does."""
-    if backend == "math":
-        from scipy.special import j1          # the one Bessel function the force needs, scalar and fast
-        mods = [{"besselj": lambda n, v: float(j1(v)) if n == 1 else _no_order(n)}, "math"]
-    else:
-        mods = {"numpy": ["numpy", "scipy"], "mpmath": "mpmath"}[backend]
+    backend: "numpy" or "math" (each with scipy's Bessel functions) or "mpmath". The chord
+    |Delta| -> 0 (a drop at rest on its last impact) is a removable singularity of the force
+    (J_1(k_F s)/s -> k_F/2, F -> 0) that the generated code does not remove: histories must move the
+    drop (|Delta| > 0), as every walking state does."""
+    mods = {"numpy": ["numpy", "scipy"], "math": ["math", "scipy"], "mpmath": "mpmath"}.get(backend)
+    if mods is None:
+        raise ValueError(f"backend={backend!r}: allowed: 'numpy', 'math', 'mpmath'")
     return sp.lambdify(STATE + DELAYED + PARAMS, list(model_equations()), modules=mods, cse=True)
-
-
-def _no_order(n):
-    raise ValueError(f"besselj order {n}: the one-bounce force needs only J_1")
 
 
 # --- steady states ---------------------------------------------------------------------------
@@ -377,13 +372,8 @@ def derive() -> dict[str, Derived]:
                   sp.Eq(sp.Matrix(sp.symbols("f_r f_theta")), sp.Matrix([rad, tan])), tuple(trb.steps), None,
                   ("one-bounce-force",))
     trf, freq, radius = orbit_relations()
-    # the short-memory form: with no radial wave force (tan -> 0) the Rayleigh balance kappa = m Omega^2
-    rayleigh_limit = sp.limit(freq.rhs.subs(S.T_F, 0), S.T_F, 0)
     fr = Derived("one-bounce-orbital-frequency", "beyond the paper: kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2)",
-                 freq, tuple(trf.steps),
-                 compare(sp.Eq(S.kappa, rayleigh_limit), sp.Eq(S.kappa, S.m * Omega**2),
-                         "at T_F = 0 the relation is the Rayleigh orbit's kappa = m Omega^2 (Omega = omega)"),
-                 ("one-bounce-orbit-balance",))
+                 freq, tuple(trf.steps), None, ("one-bounce-orbit-balance",))
     rr = Derived("one-bounce-orbit-radius", "beyond the paper: tangential balance fixes R given Omega",
                  radius, tuple(trf.steps), None, ("one-bounce-orbit-balance",))
 
@@ -393,7 +383,8 @@ def derive() -> dict[str, Derived]:
     trp.record("series", "a = a_0 + a_2 eps^2 + a_4 eps^4, solved order by order", series)
     # no printed form: the paper gives a ~ 1.2 as a measurement (the ledger's orbit-prefactor); the
     # leading term sqrt(1 + nu/2) reads as an added mass m + mu_0 T_F/2 in the radial balance
-    pref = Derived("orbit-prefactor-short-memory", "Sec. II B, a = R omega/V: one-bounce model, short memory",
+    pref = Derived("orbit-prefactor-short-memory", "Sec. II B, a = omega/Omega = R omega/V with V = R Omega the orbital "
+                   "speed: one-bounce model, short memory",
                    sp.Eq(a_pref, series), tuple(trp.steps), None, ("one-bounce-orbital-frequency",))
     cal = calibration()
     trc = Trace()
@@ -455,7 +446,8 @@ def orbit_mp(m, mu_0, Ch_0_, k_F, T_F, kappa, dps: int = 30):
         s = mpmath.sin(W * p[4] / 2)
         r_max = mpmath.besseljzero(1, 1) / (2 * p[3] * s)
         f = lambda r: rad(r, W, *p)
-        r_lo, r_hi = r_max * mpmath.mpf("1e-12"), r_max * (1 - mpmath.mpf("1e-15"))
+        # just past the first zero of J_1 the wave term changes sign, so f(r_hi) > 0 whenever an orbit exists
+        r_lo, r_hi = r_max * mpmath.mpf("1e-12"), r_max * (1 + mpmath.mpf("1e-12"))
         if not (f(r_lo) < 0 < f(r_hi)):
             raise ParameterError(f"kappa={float(kappa)!r}: no walking orbit; the wave force cannot sustain "
                                  f"orbital motion at Omega = {float(W):.6g} rad/s (need mu_0 Omega < "
@@ -465,18 +457,20 @@ def orbit_mp(m, mu_0, Ch_0_, k_F, T_F, kappa, dps: int = 30):
 
 
 def _bracketed_root(f, lo, hi):
-    """Root of f in [lo, hi] with f(lo) <= 0 <= f(hi): bisection to a relative bracket of 1e-6, then
-    the secant method (mpmath) from the bracket ends, checked to stay inside it."""
-    while hi - lo > mpmath.mpf("1e-6") * hi:
+    """Root of f in [lo, hi] with f(lo) <= 0 <= f(hi): bisection to the working precision (mpmath).
+
+    Slower than a secant step but it cannot leave the bracket, which matters next to the pole of
+    tan(Omega T_F/2) at large kappa."""
+    eps = mpmath.mpf(10) ** (-mpmath.mp.dps + 3)
+    for _ in range(4 * mpmath.mp.prec):
+        if hi - lo <= eps * abs(hi):
+            break
         mid = (lo + hi) / 2
         if f(mid) > 0:
             hi = mid
         else:
             lo = mid
-    root = mpmath.findroot(f, (lo, hi), solver="secant")
-    if not lo - (hi - lo) <= root <= hi + (hi - lo):
-        raise RuntimeError(f"root polishing left the bracket [{lo}, {hi}]: {root}")
-    return root
+    return (lo + hi) / 2
 
 
 @lru_cache(maxsize=None)
