@@ -237,6 +237,10 @@ def fig6ab(folder, **_):
 #: the memory sweep of the one-bounce comparison: Gamma near Gamma_m (short transients) and Fig. 2(b)'s
 MEMORY_GAMMAS = (1.06, 25.5)
 MEMORY_TRANSIENT_EPS = (0.03, 0.1, 0.3)
+MEMORY_EPS = tuple(np.logspace(-5, np.log10(0.5), 16))
+#: what the figure computes, for numerics.memory.start_background (reproduce runs it ahead)
+MEMORY_JOBS = [("sweep", (MEMORY_EPS, G)) for G in MEMORY_GAMMAS] + \
+              [("transient", (e, MEMORY_GAMMAS[0])) for e in MEMORY_TRANSIENT_EPS]
 
 
 @figure("onebounce_vs_rayleigh.png")
@@ -247,7 +251,7 @@ def fig_onebounce(folder, progress=None, **_):
     from rayleigh_walker.numerics import memory
     from rayleigh_walker.numerics.onebounce import PAPER
 
-    eps = np.logspace(-5, np.log10(0.5), 16)
+    eps = MEMORY_EPS
     fig, axs = plt.subplots(2, 2, figsize=(10, 7.5))
     (ax_r, ax_k), (ax_f, ax_t) = axs
     for G, colour in zip(MEMORY_GAMMAS, ("C0", "C1")):

@@ -90,6 +90,9 @@ def reproduce(out_dir: str, progress=None, with_pdf: bool = True) -> list[dict]:
     os.makedirs(parent, exist_ok=True)
     say = progress or (lambda msg: None)
     tmp = tempfile.mkdtemp(prefix=".rw-report-", dir=parent)
+    from rayleigh_walker.numerics import memory
+    from .figures import MEMORY_JOBS
+    memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
     try:
         rows = []
         for c in ledger.load().values():
@@ -114,6 +117,7 @@ def reproduce(out_dir: str, progress=None, with_pdf: bool = True) -> list[dict]:
             fn(fig_dir)
         _move_into_place(tmp, target)
     finally:
+        memory.cancel_background()
         if os.path.exists(tmp):
             shutil.rmtree(tmp, ignore_errors=True)
     return rows

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -65,14 +64,19 @@ def sweep_point(eps: float, Gamma: float) -> SweepPoint:
 
 
 def memory_sweep(eps_values, Gamma: float, progress=None) -> list[SweepPoint]:
-    """sweep_point for each eps (in (0, pi)); progress(done, total) after each point."""
-    eps = [finite_real("eps", e, positive=True) for e in np.atleast_1d(eps_values)]
-    out = []
-    for i, e in enumerate(eps):
-        out.append(sweep_point(e, Gamma))
-        if progress is not None:
-            progress(i + 1, len(eps))
-    return out
+    """sweep_point for each eps (in (0, pi)); progress(done, total) after each point. Results are kept
+    (see `start_background`)."""
+    eps = tuple(finite_real("eps", e, positive=True) for e in np.atleast_1d(eps_values))
+    key = ("sweep", eps, float(Gamma))
+    _collect()
+    if key not in _RUNS:
+        out = []
+        for i, e in enumerate(eps):
+            out.append(sweep_point(e, Gamma))
+            if progress is not None:
+                progress(i + 1, len(eps))
+        _RUNS[key] = out
+    return _RUNS[key]
 
 
 @dataclass(frozen=True)
@@ -105,12 +109,19 @@ def _measure(model, t, states, orbit: N.Orbit) -> TransientMeasure:
                             if upper else 0.0, _pair_tone(orbit))
 
 
-@lru_cache(maxsize=16)
 def transient_comparison(eps: float, Gamma: float, samples_per_period: int = 64, rtol: float = 1e-8,
                          lower: float = 1e-6):
     """Integrate both models after the switch kappa_1 = 1.44 kappa -> kappa (each from its own orbit of
     kappa_1) until |r/R - 1| has decayed below `lower` at the predicted slowest rate; measure each.
-    Cached: the ledger and the figure share the runs (the arrays of the result must not be mutated)."""
+    Results are kept: the ledger and the figure share the runs (do not mutate the arrays)."""
+    key = ("transient", float(eps), float(Gamma), int(samples_per_period), float(rtol), float(lower))
+    _collect()
+    if key not in _RUNS:
+        _RUNS[key] = _transient_comparison(*key[1:])
+    return _RUNS[key]
+
+
+def _transient_comparison(eps, Gamma, samples_per_period, rtol, lower):
     p = N.WalkerParameters.memory_path(eps, Gamma)
     p1 = N.WalkerParameters(**{**p.as_dict(), "kappa": 1.44 * p.kappa})
     out = {}
@@ -127,3 +138,49 @@ def transient_comparison(eps: float, Gamma: float, samples_per_period: int = 64,
         out[model] = _measure(model, t, st, o)
     return p, out
 
+
+
+# --- runs kept in this process, and computed ahead in a second one ---------------------------------
+
+_RUNS: dict = {}
+_PENDING: list = []          # [(pool, async result)] of start_background
+
+
+def _run_jobs(jobs):
+    for kind, args in jobs:
+        (memory_sweep if kind == "sweep" else transient_comparison)(*args)
+    return dict(_RUNS)
+
+
+def start_background(jobs) -> bool:
+    """Compute `jobs` ([("sweep", (eps_values, Gamma)) or ("transient", (eps, Gamma))]) in a forked second
+    process while this one goes on; the first later call of memory_sweep or transient_comparison waits
+    for them and keeps their results. False (nothing started) without fork or a second core."""
+    import multiprocessing as mp
+    import os
+    if _PENDING or (os.cpu_count() or 1) < 2 or "fork" not in mp.get_all_start_methods():
+        return False
+    try:
+        pool = mp.get_context("fork").Pool(1)
+    except OSError:
+        return False
+    _PENDING.append((pool, pool.apply_async(_run_jobs, (list(jobs),))))
+    return True
+
+
+def _collect() -> None:
+    while _PENDING:
+        pool, job = _PENDING.pop()
+        try:
+            _RUNS.update(job.get())
+        finally:
+            pool.terminate()
+            pool.join()
+
+
+def cancel_background() -> None:
+    """Stop a background job that is no longer wanted (after a failure), discarding its results."""
+    while _PENDING:
+        pool, _ = _PENDING.pop()
+        pool.terminate()
+        pool.join()
