@@ -13,7 +13,8 @@ PREAMBLE = r"""\documentclass[10pt]{article}
 \section*{rayleigh-walker: derived equations}
 Labousse \& Perrard, \emph{Non-Hamiltonian features of a classical pilot-wave dynamics},
 Phys.\ Rev.\ E (2014). Every equation below was produced by SymPy from its premises;
-dimensionless units of Eq.~(3): time in $1/\omega$, lengths in $V_0/\omega$.
+dimensionless units of Eq.~(3): time in $1/\omega$, lengths in $V_0/\omega$, except the
+appendix and the one-bounce model, which are in SI units.
 """
 
 

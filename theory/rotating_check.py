@@ -27,7 +27,7 @@ def derive() -> dict[str, Derived]:
                      "made monic", rayleigh_rotating_check())
     _, fpoly = derive_polynomial()
     P = sp.Symbol("P")
-    d = Derived("rotating-frame-rayleigh", "Sec. IV (Floquet) and beyond: the rotating-frame linearisation of the "
+    d = Derived("rotating-frame-rayleigh", "Sec. III D (Floquet) and beyond: the rotating-frame linearisation of the "
                 "one-bounce model, applied to the Rayleigh force", sp.Eq(P, poly), tuple(tr.steps),
                 compare(sp.Eq(P, poly), sp.Eq(P, sp.expand(fpoly.lhs)),
                         "equals the characteristic polynomial of the paper's Floquet ansatz (harmonic balance)"),
