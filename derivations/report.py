@@ -115,6 +115,9 @@ def reproduce(out_dir: str, progress=None, with_pdf: bool = True) -> list[dict]:
         for name, fn in FIGURES.items():
             say(f"figure {name}")
             fn(fig_dir)
+        say("onebounce_memory.json")
+        with open(os.path.join(tmp, "onebounce_memory.json"), "w") as f:
+            json.dump(memory.table(MEMORY_JOBS), f, indent=2)
         _move_into_place(tmp, target)
     finally:
         memory.cancel_background()

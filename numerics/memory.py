@@ -140,6 +140,23 @@ def _transient_comparison(eps, Gamma, samples_per_period, rtol, lower):
 
 
 
+def table(jobs) -> dict:
+    """The results of `jobs` (as for start_background) as JSON-ready data: sweep points, and for each
+    transient the measured against the derived radius, rate and f_1^+ of both models (SI, 1/s)."""
+    out = {"conventions": "eps = omega T_F; ratios one-bounce/Rayleigh; rates in 1/s; tones in units of each "
+                          "model's orbital angular frequency", "sweeps": [], "transients": []}
+    for kind, args in jobs:
+        if kind == "sweep":
+            out["sweeps"].append({"Gamma": float(args[1]), "points": [q.as_json() for q in memory_sweep(*args)]})
+        else:
+            p, runs = transient_comparison(*args)
+            out["transients"].append({"eps": float(args[0]), "Gamma": float(args[1]), "nu": p.nu, **{
+                m: {"final_radius": t.final_radius, "predicted_radius": t.predicted_radius, "rate": t.rate,
+                    "predicted_rate": t.predicted_rate, "tone": t.tone, "predicted_tone": t.predicted_tone}
+                for m, t in runs.items()}})
+    return out
+
+
 # --- runs kept in this process, and computed ahead in a second one ---------------------------------
 
 _RUNS: dict = {}

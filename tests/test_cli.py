@@ -103,15 +103,20 @@ def test_reproduce_writes_full_report(tmp_path):
     assert {"appendix-gamma0", "appendix-free-speed", "energy-balance", "circular-orbit-radius",
             "linearized-equations", "floquet-matrix", "floquet-fs", "floquet-f0", "floquet-f1",
             "floquet-stability", "gamma-m-linear", "gamma-m-transient", "transient-regimes",
-            "fn-plus-2", "fn-plus-3"} <= ids
+            "fn-plus-2", "fn-plus-3", "orbit-prefactor", "rayleigh-reduction-one-bounce"} <= ids
     for c in rep["claims"]:
         assert set(c) == {"id", "where", "paper", "paper_value", "toolkit_value", "verdict", "detail"}
         assert c["verdict"] in ("reproduced", "partly reproduced", "not reproduced")
     assert "| id |" in (out / "report.md").read_text()
     assert (out / "equations.tex").exists()
     for fig in ("fig6cd_floquet_exponents.png", "fig2b_trajectory.png", "fig3_radius_transients.png",
-                "fig4_convergence_rate.png", "fig5bc_energy_paths.png", "fig6ab_spectrum.png"):
+                "fig4_convergence_rate.png", "fig5bc_energy_paths.png", "fig6ab_spectrum.png",
+                "onebounce_vs_rayleigh.png"):
         assert (out / "figures" / fig).exists()
+    mem = json.loads((out / "onebounce_memory.json").read_text())
+    # each integrated transient of the delay model ends on its derived orbit
+    for tr in mem["transients"]:
+        assert tr["one-bounce"]["final_radius"] == pytest.approx(tr["one-bounce"]["predicted_radius"], rel=1e-6)
     from rayleigh_walker.derivations.report import pdflatex_available
     if pdflatex_available():
         assert (out / "equations.pdf").exists()
