@@ -227,22 +227,13 @@ def _dense_lookup(sol) -> Callable[[float], np.ndarray]:
     mono = _monomial_form(interps)
     if mono is None:
         def at(t):
-            i = bisect_right(ts, t) - 1
-            if i < 0:
-                i = 0
-            elif i > last:
-                i = last
-            return interps[i](t)
+            return interps[min(max(bisect_right(ts, t) - 1, 0), last)](t)
         return at
 
     t_old, inv_h, coef, powers = mono
 
     def at_mono(t):
-        i = bisect_right(ts, t) - 1
-        if i < 0:
-            i = 0
-        elif i > last:
-            i = last
+        i = min(max(bisect_right(ts, t) - 1, 0), last)      # the step holding t, clamped to the interval
         return ((t - t_old[i]) * inv_h[i]) ** powers @ coef[i]
     return at_mono
 

@@ -211,14 +211,6 @@ class Orbit:
         return np.abs(1 + self.nonneutral.imag / self.orbital_frequency)
 
 
-def _split_neutral(roots, neutral, scale):
-    """(the rotation root, stable): stable when every other root has Re < 0. The rotation root is
-    polished from lambda = 0 separately, so it is known even when more than `count` roots lie to its
-    right (an unstable orbit)."""
-    others = roots[np.abs(roots - neutral) > 1e-6 * scale]
-    return neutral, bool(np.all(others.real < 0))
-
-
 def _refine(det, guesses, scale: float, dps: int = 30):
     """Polish float roots on the mpmath characteristic determinant: secant in x = lambda/scale from each
     guess, to a relative step of 10^(-dps/2)."""
@@ -240,16 +232,16 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
     the determinant of the characteristic matrix at 30 digits (theory.onebounce); the matrices'
     entries nearly cancel at small lambda, so double precision alone leaves the rotation mode at
     ~1e-8 Omega. root_residual records the largest |polished - candidate|/Omega."""
-    R, W, V = ob.orbit(*p.values())
+    det, (R_mp, W_mp) = ob.characteristic_determinant(p.values())
+    R, W, V = float(R_mp), float(W_mp), float(R_mp * W_mp)
     f0, f1 = ob.linear_matrices()
     with np.errstate(all="ignore"):
         A0 = np.array(f0(R, W, *p.values()), dtype=float)
         A1 = np.array(f1(R, W, *p.values()), dtype=float)
     if not (np.all(np.isfinite(A0)) and np.all(np.isfinite(A1))):
-        raise ParameterError(f"{', '.join(f'{o}={getattr(p, f)!r}' for f, o, _ in FIELDS)}: the linearisation "
+        raise ParameterError(f"{p._given()}: the linearisation "
                              "about the orbit overflows double precision; allowed: less extreme parameters")
     cr = rightmost_roots(A0, A1, p.T_F, count=count, N=64)   # candidates only: polished below
-    det, _ = ob.characteristic_determinant(p.values())
     roots = _refine(det, cr.roots, W)
     moved = np.abs(roots - cr.roots) / np.maximum(np.abs(cr.roots), W)
     gaps = np.abs(roots[:, None] - roots[None, :])
@@ -262,10 +254,12 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
     neutral = complex(_refine(det, [0.0], W)[0])
     if abs(neutral) > 1e-12 * W:
         raise RuntimeError(f"the rotation mode is not at lambda = 0: {neutral:.3g} 1/s")
-    near = np.abs(roots - neutral) <= 1e-6 * W
-    roots = np.append(roots[~near], neutral)
+    # the rotation root is polished from 0 on its own, so it is known even when more than `count` roots
+    # lie to its right (an unstable orbit); stable: every other root has Re < 0
+    others = roots[np.abs(roots - neutral) > 1e-6 * W]
+    stable = bool(np.all(others.real < 0))
+    roots = np.append(others, neutral)
     roots = roots[np.lexsort((roots.imag, -roots.real))]
-    neutral, stable = _split_neutral(roots, neutral, W)
     return Orbit("one-bounce", R, W, V, stable, roots, neutral, change, p)
 
 

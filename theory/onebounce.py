@@ -59,9 +59,6 @@ def _rot(angle):
     return sp.Matrix([[sp.cos(angle), -sp.sin(angle)], [sp.sin(angle), sp.cos(angle)]])
 
 
-J = sp.Matrix([[0, -1], [1, 0]])
-
-
 # --- the model -------------------------------------------------------------------------------
 
 def wave_field():
@@ -116,7 +113,7 @@ def rhs(backend: str = "numpy"):
 # --- steady states ---------------------------------------------------------------------------
 
 def _orbit_residual():
-    """Force balance on the circle r = R (cos Omega t, sin Omega t), projected at t = 0 on e_r, e_theta."""
+    """Force balance on the circle r = R (cos Omega t, sin Omega t), projected on e_r, e_theta (still in t)."""
     t = S.t
     pos = lambda tt: sp.Matrix([R * sp.cos(Omega * tt), R * sp.sin(Omega * tt)])
     rt, rd = pos(t), pos(t - S.T_F)
@@ -124,7 +121,7 @@ def _orbit_residual():
     res = S.m * rt.diff(t, 2) + S.kappa * rt + S.mu_0 * rt.diff(t) - F
     e_r = sp.Matrix([sp.cos(Omega * t), sp.sin(Omega * t)])
     e_t = sp.Matrix([-sp.sin(Omega * t), sp.cos(Omega * t)])
-    return res, sp.Matrix([res.dot(e_r), res.dot(e_t)])
+    return sp.Matrix([res.dot(e_r), res.dot(e_t)])
 
 
 def _half_angle(e):
@@ -138,7 +135,7 @@ def _half_angle(e):
     return e.subs({s: sp.sin(psi), c: sp.cos(psi)})
 
 
-def _rotation_invariant(res, proj) -> bool:
+def _rotation_invariant(proj) -> bool:
     """The projected residual does not depend on t: compare at random t by substitution."""
     vals = {R: sp.Rational(7, 3), Omega: sp.Rational(3, 5), S.T_F: sp.Rational(1, 4), S.m: 2, S.mu_0: 3,
             Ch_0: 5, S.k_F: sp.Rational(9, 7), S.kappa: sp.Rational(4, 3)}
@@ -156,8 +153,8 @@ def orbit_balances():
     tr, _ = _force_trace()
     tr = Trace(list(tr.steps))
     tr.premise("circular orbit r = R (cos Omega t, sin Omega t) in the delay equation", sp.Tuple(R, Omega))
-    res, proj = _orbit_residual()
-    if not _rotation_invariant(res, proj):
+    proj = _orbit_residual()
+    if not _rotation_invariant(proj):
         raise RuntimeError("the projected orbit residual depends on t")
     tr.record("project", "residual on e_r and e_theta (the same at every t: checked by substitution)",
               proj.subs(S.t, 0))
