@@ -94,19 +94,20 @@ class TransientMeasure:
     predicted_tone: float
 
 
-def _measure(model, t, states, orbit: N.Orbit) -> TransientMeasure:
+def _measure(model, t, states, orbit: N.Orbit, lower: float) -> TransientMeasure:
     W, R = orbit.orbital_frequency, orbit.radius
-    tt, rr = t * W, np.hypot(states[0], states[1]) / R
+    r = np.hypot(states[0], states[1])
+    tt, rr = t * W, r / R
     per = int(round(2 * math.pi / (tt[1] - tt[0])))
-    fit = convergence_fit((tt, rr), upper=3e-2, lower=1e-6, samples_per_period=max(per, 8))
-    # tones of x(t) over the fit window, with the orbit tone at 1 removed by the pencil itself
+    fit = convergence_fit((tt, rr), upper=3e-2, lower=lower, samples_per_period=max(per, 8))
+    # tones of x(t) over the fit window; the measured f_1^+ is the decaying tone above 1.5 nearest the derived one
     i0, i1 = np.searchsorted(tt, fit.window)
-    x = states[0][i0:i1] / R
-    tones = estimate_tones(tt[i0:i1], x, max_samples=1500)
+    tones = estimate_tones(tt[i0:i1], states[0][i0:i1] / R, max_samples=1500)
+    predicted = _pair_tone(orbit)
     upper = [tn.frequency for tn in tones if tn.frequency > 1.5 and tn.decay > 0]
-    return TransientMeasure(model, tt, rr, float(np.mean(np.hypot(states[0], states[1])[-per:])), R,
-                            fit.rate * W, orbit.slowest_rate, min(upper, key=lambda f: abs(f - _pair_tone(orbit)))
-                            if upper else 0.0, _pair_tone(orbit))
+    tone = min(upper, key=lambda f: abs(f - predicted)) if upper else 0.0
+    return TransientMeasure(model, tt, rr, float(np.mean(r[-per:])), R, fit.rate * W, orbit.slowest_rate,
+                            tone, predicted)
 
 
 def transient_comparison(eps: float, Gamma: float, samples_per_period: int = 64, rtol: float = 1e-8,
@@ -135,7 +136,7 @@ def _transient_comparison(eps, Gamma, samples_per_period, rtol, lower):
             st = N.integrate(p, h, t_max, t_eval=t, rtol=rtol, error_estimate=False).state
         else:
             _, st = N.integrate_rayleigh(p, h(0.0), t_max, t_eval=t, rtol=max(rtol, 1e-12))
-        out[model] = _measure(model, t, st, o)
+        out[model] = _measure(model, t, st, o, lower)
     return p, out
 
 
