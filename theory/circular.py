@@ -1,7 +1,8 @@
 """Pipeline step 2: circular orbits, for each sense of rotation.
 
 A circle of radius R at speed V in sense s (+1 counter-clockwise) is seen at t = 0 at x = (R, 0),
-v = (0, s V) (and, for a delay model, x_d = R (cos(Omega d), -s sin(Omega d)) with Omega = V/R); it is
+v = (0, s V) (and, for a delay model, x_d = R (cos(Omega d), -s sin(Omega d)) with Omega = V/R; for a memory model
+the same at every lag sigma, inside the integral); it is
 a solution exactly when the acceleration there is the centripetal one, (-V^2/R, 0). Equivariance
 (step 1) makes that the condition at every t. So each sense has two balances in (R, V):
 
@@ -54,6 +55,10 @@ def on_circle(model: PlanarModel, sense: int) -> dict:
         xd, yd = model.delayed
         phase = V / R * model.delay
         sub.update({xd: R * sp.cos(phase), yd: -sense * R * sp.sin(phase)})
+    if model.has_memory:                          # the position a lag sigma ago, inside the memory integral
+        xs, ys = model.lagged
+        phase = V / R * model.lag
+        sub.update({xs: R * sp.cos(phase), ys: -sense * R * sp.sin(phase)})
     return sub
 
 
@@ -97,7 +102,7 @@ def balances(model: PlanarModel) -> tuple[Balances, ...]:
     out = []
     for s in SENSES:
         sub = on_circle(model, s)
-        ax, ay = (a.subs(sub, simultaneous=True) for a in model.acceleration)
+        ax, ay = (a.subs(sub, simultaneous=True) for a in model.total_acceleration())
         rad, tan = ax + V**2 / R, ay
         if _polynomial_in_R_V(rad) and _polynomial_in_R_V(tan):
             rad, tan = sp.simplify(rad), sp.simplify(tan)

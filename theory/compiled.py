@@ -62,6 +62,10 @@ def _spec(model):
     from . import circular, corotating, linearize, symmetry, tones
     from . import symbols as S
     from .symmetry import equivariance
+    if model.has_memory:
+        raise ModelError(f"model {model.name!r} has a memory term: analyze covers ODE and delay models; its orbits and "
+                         f"stability: rayleigh-walker orbit --model {model.name} (numerics.pathmemory), its "
+                         f"derivations: rayleigh-walker derive {model.name}")
     equivariance(model)                           # a model that is not equivariant is refused here, by name
     equations, notes = derivations(model)
     fns, payload = [], {"name": model.name, "units": model.units, "description": model.description,

@@ -17,7 +17,7 @@ import sympy as sp
 from .symbols import LATEX_NAMES
 
 STEP_KINDS = ("premise", "substitute", "expand", "series", "collect", "identify", "solve",
-              "differentiate", "simplify", "compare", "linearise", "project", "check")
+              "differentiate", "integrate", "divide", "simplify", "compare", "linearise", "project", "check")
 
 
 @dataclass(frozen=True)

@@ -285,3 +285,50 @@ def paper_cubic():
         return {"functions": [((S.Gamma,), [Q.coeff_monomial(S.lam**k) for k in (3, 2, 1, 0)], "math", False),
                               ((S.Gamma,), list(conds.values()), "math", False)]}
     return tuple(generate("paper/cubic/math", build)["functions"])
+
+
+def pathmemory():
+    """The generated code of the path-memory model (theory.pathmemory), numpy back end with scipy's Bessel
+    functions, as a dict of callables; parameters in the order of theory.pathmemory.PARAMS (m, D, A, k_F, T_F,
+    Me, kappa, g). Integrands come without their weight exp(-sigma/T_M) (numerics.pathmemory applies it).
+
+    groups(*p) -> (kappa_M, beta, chi); free_u(beta) -> u; threshold(*p) -> Me_W;
+    calibration(m, k_F, T_F, Me, V_0, T_V, g) -> (D, A);
+    orbit(sigma, R, Omega, *p) -> (radial force integrand, J_0 of the tangential J_0 form);
+    local(R, Omega, *p) -> (L_0 entries, L_1 entries); kernels(sigma, R, Omega, *p) -> (B_0 entries, M_d entries);
+    memory(dx, dy, *p) -> b; reduction(*p) -> (gamma_0, V_0, m_a, T_V, omega_M);
+    prefactor(u, beta) -> (rho_0, rho_2, delta_u)."""
+    def build():
+        import sympy as sp
+        from . import pathmemory as pm
+        from . import symbols as S
+        P = pm.PARAMS
+        gv = pm.group_values()
+        cal = pm.calibration()
+        (_, _, (fr, _)) = pm._orbit_trace()
+        arg = 2 * S.k_F * S.R * sp.sin(S.Omega * pm.sigma / 2)
+        w = pm.weight()
+        L0, L1, B0, Md = pm.corotating_kernels()
+        dx, dy = sp.symbols("d_x d_y", real=True)
+        b = pm.memory_kernel().subs({pm.xs: pm.x - dx, pm.ys: pm.y - dy}, simultaneous=True).applyfunc(sp.simplify)
+        red = pm.rayleigh_reduction()
+        rho0, rho2, du = pm.prefactor_series()
+        np_ = ["numpy", "scipy"]
+        fns = [
+            (P, [gv[pm.kappa_M], gv[pm.beta], gv[pm.chi]], np_, False),
+            ((pm.beta,), sp.sqrt(2 * pm.beta - 1 - sp.sqrt(1 + 4 * pm.beta)) / sp.sqrt(2), np_, False),
+            (P, pm.walking_threshold().equation.rhs, np_, False),
+            ((S.m, S.k_F, S.T_F, pm.Me, pm.V_cal, pm.T_V_cal, pm.g), [cal[pm.D], cal[pm.A]], np_, False),
+            ((pm.sigma, S.R, S.Omega) + P, [sp.simplify(fr / w), sp.besselj(0, arg)], np_, True),
+            ((S.R, S.Omega) + P, [list(L0), list(L1)], np_, False),
+            ((pm.sigma, S.R, S.Omega) + P, [list(B0), list(Md)], np_, True),
+            ((dx, dy) + P, list(b), np_, True),
+            (P, [red["gamma_0"], red["V_0"], red["m_a"], red["T_V"], red["omega_M"]], np_, False),
+            ((pm.u, pm.beta), [rho0, rho2, du], np_, True),
+        ]
+        defaults = {str(k): float(v) for k, v in pm.model().parameters.items()}
+        return {"functions": fns, "payload": {"defaults": defaults}}
+    names = ("groups", "free_u", "threshold", "calibration", "orbit", "local", "kernels", "memory", "reduction",
+             "prefactor")
+    rec = generate("pathmemory/functions/numpy", build)
+    return {**dict(zip(names, rec["functions"])), "defaults": rec["payload"]["defaults"]}

@@ -2,8 +2,13 @@
 
 A `PlanarModel` is data: its position and velocity symbols, the two components of the acceleration,
 and its parameters with default values. A model may also carry one constant delay (the position at
-t - delay enters a, as in the one-bounce model) and printed forms of the paper to compare with (only
-the paper's model has them). Every pipeline step (`symmetry`, `circular`, `linearize`,
+t - delay enters a, as in the one-bounce model), or a memory term, a continuum of delays:
+
+    x'' = a(x, v) + integral_0^oo b(x, v, x(t - sigma); sigma) w(sigma) d sigma
+
+(`memory` = b, `lagged` = the symbols of x(t - sigma), `lag` = sigma, `weight` = w, as in the
+path-memory model of Oza et al.), and printed forms of the paper to compare with (only the paper's
+model has them). Every pipeline step (`symmetry`, `circular`, `linearize`,
 `corotating`, `hill`, `tones`, `energy`) is a function of a model and never asks which one it is.
 
 Conventions: the model's own units; sense +1 is counter-clockwise. Strings are never sympified: a
@@ -56,6 +61,10 @@ class PlanarModel:
     latex_names: Mapping = field(default_factory=dict)
     search: Mapping = field(default_factory=dict)        # {"radius": (lo, hi), "speed": (lo, hi)} for orbits
     scales: Mapping = field(default_factory=dict)        # {"length": ..., "time": ...}: the units in SI symbols
+    memory: tuple | None = None          # b = (b_x, b_y): the memory integrand, if the model has a memory term
+    lagged: tuple | None = None          # symbols of the position x(t - sigma) inside b
+    lag: sp.Symbol | None = None         # sigma, the lag integrated over [0, oo)
+    weight: sp.Expr | None = None        # w(sigma), the memory weight (an expression in sigma and the parameters)
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
@@ -88,10 +97,28 @@ class PlanarModel:
             object.__setattr__(self, "delay", _expr("delay", self.delay))
         if self.potential is not None:
             object.__setattr__(self, "potential", _expr("potential", self.potential))
+        given = [f for f in ("memory", "lagged", "lag", "weight") if getattr(self, f) is not None]
+        if given and len(given) != 4:
+            raise ModelError(f"memory term: {', '.join(given)} given; allowed: memory, lagged, lag and weight together")
+        if given and self.delayed is not None:
+            raise ModelError("a model has a delay or a memory term, not both")
+        if given:
+            b = tuple(self.memory)
+            if len(b) != 2:
+                raise ModelError(f"memory has {len(b)} components; allowed: two (b_x, b_y)")
+            object.__setattr__(self, "memory", tuple(_expr(f"memory[{i}]", e) for i, e in enumerate(b)))
+            lg = tuple(self.lagged)
+            if len(lg) != 2 or not all(_is_symbol(s) for s in lg):
+                raise ModelError(f"lagged={self.lagged!r}: allowed: two SymPy symbols")
+            object.__setattr__(self, "lagged", lg)
+            if not _is_symbol(self.lag):
+                raise ModelError(f"lag={self.lag!r}: allowed: a SymPy symbol")
+            object.__setattr__(self, "weight", _expr("weight", self.weight))
+        lag = {self.lag} if given else set()
         allowed = set(self.state) | set(pars) | set(self.delayed or ())
-        used = set(self.position) | set(self.velocity) | set(pars) | set(self.delayed or ())
-        if len(used) != len(self.state) + len(pars) + len(self.delayed or ()):
-            raise ModelError("position, velocity, delayed and parameter symbols must all be distinct")
+        used = set(self.position) | set(self.velocity) | set(pars) | set(self.delayed or ()) | set(self.lagged or ()) | lag
+        if len(used) != len(self.state) + len(pars) + len(self.delayed or ()) + len(self.lagged or ()) + len(lag):
+            raise ModelError("position, velocity, delayed, lagged, lag and parameter symbols must all be distinct")
         for i, a in enumerate(acc):
             extra = sorted(map(str, a.free_symbols - allowed))
             if extra:
@@ -99,6 +126,16 @@ class PlanarModel:
                                  f"velocity nor a parameter; allowed: {', '.join(map(str, sorted(allowed, key=str)))}")
         if self.delay is not None and self.delay.free_symbols - set(pars):
             raise ModelError(f"delay={self.delay}: allowed: an expression in the parameters")
+        if given:
+            inner = allowed | set(self.lagged) | lag
+            for i, b in enumerate(self.memory):
+                extra = sorted(map(str, b.free_symbols - inner))
+                if extra:
+                    raise ModelError(f"memory[{i}] uses {', '.join(extra)}; allowed: "
+                                     f"{', '.join(map(str, sorted(inner, key=str)))}")
+            extra = sorted(map(str, self.weight.free_symbols - set(pars) - lag))
+            if extra:
+                raise ModelError(f"weight uses {', '.join(extra)}; allowed: the lag {self.lag} and the parameters")
 
     # --- the state and the equation ---------------------------------------------------------------
     @property
@@ -115,20 +152,31 @@ class PlanarModel:
     def has_delay(self) -> bool:
         return self.delayed is not None
 
+    @property
+    def has_memory(self) -> bool:
+        return self.memory is not None
+
     def rhs(self) -> sp.Matrix:
-        """d/dt (x, y, v_x, v_y) = (v_x, v_y, a_x, a_y)."""
+        """d/dt (x, y, v_x, v_y) = (v_x, v_y, a_x, a_y) (a memory model: the local part of a)."""
         return sp.Matrix([*self.velocity, *self.acceleration])
+
+    def total_acceleration(self) -> sp.Matrix:
+        """a, with a memory model's term as an unevaluated Integral over the lag."""
+        a = sp.Matrix(self.acceleration)
+        if self.has_memory:
+            a += sp.Matrix([sp.Integral(b * self.weight, (self.lag, 0, sp.oo)) for b in self.memory])
+        return a
 
     def equation(self) -> sp.Eq:
         """The equation of motion as an Eq of 2-vectors, for display."""
-        return sp.Eq(sp.Matrix([sp.Symbol(f"{p}''") for p in self.position]), sp.Matrix(self.acceleration),
+        return sp.Eq(sp.Matrix([sp.Symbol(f"{p}''") for p in self.position]), self.total_acceleration(),
                      evaluate=False)
 
     def latex(self) -> str:
         names = dict(self.latex_names)
         lhs = r"\begin{pmatrix}\ddot{%s}\\ \ddot{%s}\end{pmatrix}" % tuple(
             sp.latex(p, symbol_names=names) for p in self.position)
-        rhs = sp.latex(sp.Matrix(self.acceleration), symbol_names=names)
+        rhs = sp.latex(self.total_acceleration(), symbol_names=names)
         return f"{lhs} = {rhs}"
 
     def _repr_latex_(self) -> str:

@@ -50,6 +50,7 @@ DERIVATIONS = {
     "floquet": _floquet,
     "tones": _step("tones", "reduced"),
     "one-bounce": _plain("onebounce"),
+    "path-memory": _plain("pathmemory"),
 }
 
 
@@ -60,7 +61,7 @@ def derive(name: str) -> list:
 
 
 #: derivations that need nothing of the linearisation chain; derivations.equations runs them beside the rest
-INDEPENDENT = ("appendix", "energy", "orbits", "one-bounce")
+INDEPENDENT = ("appendix", "energy", "orbits", "one-bounce", "path-memory")
 
 
 def derive_many(names) -> dict:

@@ -6,7 +6,9 @@ when its derivative at theta = 0 vanishes identically:
     G a := (x d/dy - y d/dx + v_x d/dv_y - v_y d/dv_x) a - J a = 0,   J = [[0, -1], [1, 0]]
 
 (a delayed position x_d rotates with the rest and adds x_d d/dy_d - y_d d/dx_d). SymPy expands both
-components of G a; they must vanish. A failure is named by its term: with R at 90 degrees the
+components of G a; they must vanish. A memory model's integrand b(x, v, x(t - sigma); sigma) is proved
+the same way, its lagged position rotating with the rest (the weight is a scalar): then the integral
+over sigma is equivariant too. A failure is named by its term: with R at 90 degrees the
 identity requires a_y(x, y, v) = -a_x(-y, x, -v_y, v_x), so every additive term of a_x has a partner
 in a_y; the first term without one (or whose pair alone is not equivariant) is the one named.
 
@@ -28,8 +30,9 @@ class NotEquivariant(ModelError):
 
 
 def _pairs(model: PlanarModel):
-    """(x, y) pairs that rotate together: position, velocity and the delayed position."""
-    return [model.position, model.velocity] + ([model.delayed] if model.delayed else [])
+    """(x, y) pairs that rotate together: position, velocity and the delayed or lagged position."""
+    return ([model.position, model.velocity] + ([model.delayed] if model.delayed else [])
+            + ([model.lagged] if model.has_memory else []))
 
 
 def generator(model: PlanarModel, expr) -> sp.Expr:
@@ -85,6 +88,16 @@ def equivariance(model: PlanarModel) -> Derived:
     tr.record("check", f"both rows vanish identically: {ok}", sp.Tuple(sp.simplify(gx), sp.simplify(gy)))
     if not ok:
         raise NotEquivariant(f"model {model.name!r} is not rotation equivariant: {_name_failure(model)}")
+    if model.has_memory:
+        bx, by = model.memory
+        hx = tr.apply("differentiate", "memory integrand b (lagged position rotating too): G b_x + b_y",
+                      lambda _: sp.expand(generator(model, bx) + by), None)
+        hy = tr.apply("differentiate", "G b_y - b_x", lambda _: sp.expand(generator(model, by) - bx), None)
+        ok = _is_zero(hx) and _is_zero(hy)
+        tr.record("check", f"both rows vanish identically: {ok}", sp.Tuple(sp.simplify(hx), sp.simplify(hy)))
+        if not ok:
+            raise NotEquivariant(f"model {model.name!r} is not rotation equivariant: its memory integrand is not "
+                                 f"(G b = ({sp.sstr(sp.simplify(hx))}, {sp.sstr(sp.simplify(hy))}), not 0)")
     G = sp.Symbol("G_a")
     return tr.done("rotation-equivariance", f"{model.name}: a(R x, R v) = R a(x, v) for every rotation R",
                    sp.Eq(G, sp.Matrix([0, 0])), premises=())
@@ -102,6 +115,10 @@ def chirality(model: PlanarModel) -> Derived:
     dx = sp.expand(ax.subs(sub, simultaneous=True) - ax)
     dy = sp.expand(ay.subs(sub, simultaneous=True) + ay)
     achiral = _is_zero(dx) and _is_zero(dy)
+    if model.has_memory and achiral:
+        bx, by = model.memory
+        achiral = _is_zero(sp.expand(bx.subs(sub, simultaneous=True) - bx)) and \
+            _is_zero(sp.expand(by.subs(sub, simultaneous=True) + by))
     tr.record("check", f"reflection-equivariant: {achiral}", sp.Tuple(sp.simplify(dx), sp.simplify(dy)))
     return tr.done("chirality", f"{model.name}: {'achiral (both senses alike)' if achiral else 'chiral (senses differ)'}",
                    sp.Eq(sp.Symbol("chiral"), sp.false if achiral else sp.true))

@@ -15,6 +15,7 @@ BUILTIN = {
     "bessel-friction": "bessel_friction",
     "memory-friction": "memory_friction",
     "one-bounce": "one_bounce",
+    "path-memory": "path_memory",
 }
 
 
