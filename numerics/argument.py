@@ -49,7 +49,7 @@ def _edges(box, n, max_spacing):
 
 
 def count_zeros(f: Callable, box, n_initial: int = 64, max_step: float = 0.5, max_points: int = 400000,
-                tolerance: float = 0.05, max_spacing: float | None = None) -> ZeroCount:
+                tolerance: float = 0.05, max_spacing: float | None = None, vectorised: bool = False) -> ZeroCount:
     """Number of zeros of the analytic f in box = (re_min, re_max, im_min, im_max), with multiplicity.
 
     f maps a complex number to a complex number. The first sampling has `n_initial` points per edge,
@@ -57,13 +57,17 @@ def count_zeros(f: Callable, box, n_initial: int = 64, max_step: float = 0.5, ma
     argument between two samples, so a function that turns fast along the contour (exp(-lambda tau)
     turns by tau per unit of Im lambda) needs max_spacing < max_step/(its rate). Raises
     ArgumentPrincipleError when f vanishes on the contour or the winding number is not an integer.
+    vectorised: f also takes an array of points (the first sampling is then one call).
     """
     a, b, c, d = (float(v) for v in box)
     if not (a < b and c < d) or not all(math.isfinite(v) for v in (a, b, c, d)):
         raise ValueError(f"box={box!r}: allowed: (re_min, re_max, im_min, im_max) with re_min < re_max, "
                          "im_min < im_max, all finite")
     zs = list(_edges((a, b, c, d), max(4, int(n_initial)), max_spacing))
-    vals = [complex(f(z)) for z in zs]
+    if vectorised:
+        vals = [complex(v) for v in np.asarray(f(np.array(zs)), complex)]
+    else:
+        vals = [complex(f(z)) for z in zs]
     evaluations = len(vals)
     scale = max(abs(v) for v in vals)
     if not math.isfinite(scale) or scale == 0:

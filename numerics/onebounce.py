@@ -194,7 +194,14 @@ class Orbit:
 
     def as_json(self) -> dict:
         return {"radius": self.radius, "orbital_frequency": self.orbital_frequency, "speed": self.speed,
-                "stable": bool(self.stable)}
+                "stable": bool(self.stable), "rightmost_root": {"re": float(self.rightmost.real),
+                                                                "im": float(self.rightmost.imag)}}
+
+    @property
+    def rightmost(self) -> complex:
+        """The rightmost non-neutral root; of a conjugate pair, the member with Im >= 0."""
+        r = complex(max(self.nonneutral, key=lambda z: z.real))
+        return r.conjugate() if r.imag < 0 else r
 
     @property
     def nonneutral(self) -> np.ndarray:
