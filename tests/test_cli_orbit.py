@@ -1,4 +1,5 @@
-"""The `orbit` command: JSON in SI units, the two models, and one-line errors with exit status 2."""
+"""The `orbit` command: JSON in SI units ({"free_speed", "orbits": [...]}), the one-bounce and Rayleigh models
+(the path-memory model: tests/test_pathmemory.py), and one-line errors with exit status 2."""
 import json
 import math
 import subprocess
@@ -9,7 +10,7 @@ import pytest
 from rayleigh_walker.derivations.cli import main
 from rayleigh_walker.theory import paper
 
-KEYS = {"radius", "orbital_frequency", "speed", "stable"}
+KEYS = {"radius", "orbital_frequency", "speed", "stable", "rightmost_root"}
 # a walker of round numbers (not the paper's calibration): gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 > 0
 WALKER = ["--mass", "1e-7", "--drag", "2e-6", "--wave-coupling", "1e-10", "--k-faraday", "1300",
           "--t-faraday", "0.025", "--kappa", "4e-8"]
@@ -21,15 +22,19 @@ def run(*args):
 
 
 def orbit_json(capsys, *args):
+    """The one orbit of a one-bounce or Rayleigh run (its free speed is checked in the first test)."""
     assert main(["orbit", *args, "--json"]) == 0
-    return json.loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == {"free_speed", "orbits"} and len(out["orbits"]) == 1
+    return out["orbits"][0]
 
 
-def test_orbit_json_has_exactly_the_four_si_keys_for_both_models(capsys):
+def test_orbit_json_has_the_si_keys_for_both_models(capsys):
     for model in ("rayleigh", "one-bounce"):
         out = orbit_json(capsys, "--model", model, *WALKER)
-        assert set(out) == KEYS
+        assert set(out) == KEYS and set(out["rightmost_root"]) == {"re", "im"}
         assert isinstance(out["stable"], bool)
+        assert out["stable"] == (out["rightmost_root"]["re"] < 0)
     # independent references for the speed: the tangential force balance of each model, evaluated with
     # scipy's Bessel function (one-bounce) and the appendix's cubic free speed by hand (Rayleigh)
     from scipy.special import j1
@@ -70,7 +75,23 @@ def test_orbit_defaults_are_the_papers_drop(capsys):
     assert out["speed"] == pytest.approx(paper.DROP_SPEED.si, rel=5e-3)
 
 
+def test_free_speed_is_the_exact_one_for_one_bounce_and_v0_for_rayleigh(capsys):
+    m, mu0, ch0, kF, TF, kappa = (float(v) for v in WALKER[1::2])
+    for model in ("one-bounce", "rayleigh"):
+        assert main(["orbit", "--model", model, *WALKER, "--json"]) == 0
+        out = json.loads(capsys.readouterr().out)
+        if model == "one-bounce":      # the untruncated balance mu_0 V = C h_0 k_F J_1(k_F V T_F), by scipy
+            from scipy.optimize import brentq
+            from scipy.special import j1
+            V = brentq(lambda v: mu0 * v - ch0 * kF * j1(kF * v * TF), 1e-9, 3.8317 / (kF * TF))
+            assert out["free_speed"] == pytest.approx(V, rel=1e-9)
+        else:
+            assert out["free_speed"] == pytest.approx(out["orbits"][0]["speed"], rel=1e-12)
+
+
 @pytest.mark.parametrize("args, words", [
+    (["--memory", "10"], ["memory", "path-memory"]),
+    (["--wave-amplitude", "1e-6"], ["wave-amplitude", "path-memory"]),
     (["--drag", "-1"], ["drag", "-1"]),
     (["--drag", "nan"], ["drag", "nan"]),
     (["--mass", "0"], ["mass", "0"]),
