@@ -19,7 +19,7 @@ from . import verdicts
 from .verdicts import Check, Part
 
 LEDGERS = ("ledger_foundation", "ledger_stability", "ledger_transients", "ledger_spectra", "ledger_onebounce",
-           "ledger_friction")
+           "ledger_friction", "ledger_pathmemory")
 
 
 @dataclass(frozen=True)

@@ -326,3 +326,81 @@ def fig_friction(folder, **_):
         ax.set_title(title, fontsize=9)
     axes[0].legend(fontsize=7)
     return _save(fig, folder, "friction_laws.png")
+
+
+@figure("pathmemory_prefactor.png")
+def fig_pm_prefactor(folder, **_):
+    """a = R omega/V_0 of the path memory against Me on the calibrated path: exact orbits, the low-memory series,
+    the paper's 1.2 +- 0.05 and M = 7."""
+    from . import ledger_pathmemory as L
+    path = L.runs()["path"]
+    Me = np.array([q.Me for q in path])
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    A = paper.PREFACTOR_A
+    ax.axhspan(A.value - A.uncertainty, A.value + A.uncertainty, color="0.85", label=f"the paper's a = {A}")
+    ax.plot(Me, [q.a for q in path], "o-", color="C0", label="exact orbit (memory integrals)")
+    ax.plot(Me, [q.a_series for q in path], "--", color="C1", label="radial term: sqrt(1 + (m_a/m)(1 + u^2)^(-3/2))")
+    ax.axvline(L.M_EXP, color="k", lw=0.7, ls=":", label=f"experiments' M = {L.M_EXP:g}")
+    ax.set_xscale("log")
+    _finish(fig, ax, folder, "pathmemory_prefactor.png", "memory Me", "a = R omega / V_0",
+            "path memory, the paper's drop calibrated to V_0 = 10 mm/s, T_V = 0.14 s; Gamma = 25.5")
+
+
+@figure("pathmemory_orbits.png")
+def fig_pm_orbits(folder, **_):
+    """Orbit radius R/lambda_F against Lambda = V_free/(lambda_F omega) at several Me (the stated drop): the
+    branches of circular orbits, with the stability found at sampled points (filled: stable, open: unstable)."""
+    from . import ledger_pathmemory as L
+    r = L.runs()
+    fig, ax = plt.subplots(figsize=(6.8, 5.0))
+    for (Me, brs), colour in zip(r["map"].items(), ("C0", "C1", "C2", "C3")):
+        p = r["params"].__class__.default(Me=Me)
+        lam = lambda kap: p.free_speed / (p.lambda_F * np.sqrt(np.asarray(kap) / p.m))
+        for i, b in enumerate(brs):
+            br = b["branch"]
+            ok = br[:, 2] > 0
+            ax.plot(lam(br[ok, 2]), br[ok, 0] / p.lambda_F, "-", color=colour, lw=0.9,
+                    label=f"Me = {Me:g}" if i == 0 else None)
+            st = b["stability"]
+            if len(st):
+                good = st[:, 2] > 0
+                s_ = good & (st[:, 3] == 1)
+                u_ = good & (st[:, 3] == 0)
+                ax.plot(lam(st[s_, 2]), st[s_, 0] / p.lambda_F, "o", color=colour, ms=4)
+                ax.plot(lam(st[u_, 2]), st[u_, 0] / p.lambda_F, "o", color=colour, mfc="none", ms=4)
+    ax.set_xlim(0, 3)
+    ax.set_ylim(0, 3)
+    _finish(fig, ax, folder, "pathmemory_orbits.png", "Lambda = V_free / (lambda_F omega),  omega = sqrt(kappa/m)",
+            "R / lambda_F", "path memory, stated drop (models/path_memory.py): filled stable, open unstable")
+
+
+@figure("pathmemory_transient.png")
+def fig_pm_transient(folder, **_):
+    """An unstable orbit of the stated drop: |r/R - 1| of the integrator started on it (kicked by 1e-6) against
+    the derived growth e^{Re lambda t} of its rightmost root."""
+    from . import ledger_pathmemory as L
+    tr = L.runs()["transient"]
+    lam_F = L.runs()["params"].lambda_F
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    title = "no unstable orbit at this memory"
+    if tr is not None:
+        o = tr["orbit"]
+        dev = np.abs(tr["r"] / o.radius - 1)
+        ax.semilogy(tr["t"], np.maximum(dev, 1e-16), lw=0.8, label="integrator (RK4, memory by Simpson)")
+        lam = o.rightmost
+        t = tr["t"]
+        T = 2 * np.pi / o.orbital_frequency
+        i0 = np.searchsorted(t, T)
+        env = np.max(dev[i0:i0 + max(1, int(T / tr["step"]))]) * np.exp(lam.real * (t - t[i0]))
+        ax.semilogy(t, env, "--", color="C1", label=f"derived growth, Re lambda = {lam.real:.4g}/s")
+        title = (f"Me = {L.TRANSIENT_MEMORY:g}, R = {o.radius / lam_F:.3f} lambda_F; measured rate "
+                 f"{tr['measured'][0]:.4g}/s")
+    _finish(fig, ax, folder, "pathmemory_transient.png", "t (s)", "|r/R - 1|", title)
+
+
+def _finish(fig, ax, folder, name, xlabel, ylabel, title):
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=8)
+    ax.legend(fontsize=7)
+    _save(fig, folder, name)

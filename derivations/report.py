@@ -14,6 +14,7 @@ import tempfile
 from rayleigh_walker.theory import latex
 
 from . import claims as ledger
+from . import ledger_pathmemory
 from . import progress, verdicts
 from .equations import all_equations
 from .figures import FIGURES, MEMORY_JOBS
@@ -60,6 +61,11 @@ def markdown(rows: list[dict]) -> str:
                                      ("id", "where", "paper", "paper_value", "toolkit_value", "verdict", "detail")) + " |")
     out += ["", "Findings: [findings.md](findings.md)", "",
             "Figures: " + ", ".join(f"[{n}](figures/{n})" for n in FIGURES), "",
+            "Run ahead on a second core while the claims above were evaluated (numerics.parallel.ahead): the "
+            "one-bounce memory sweeps and transients (onebounce_memory.json and its figure), and the path-memory "
+            "runs (the calibrated path over Me, the orbit map of the stated drop at Me = "
+            + ", ".join(f"{m:g}" for m in ledger_pathmemory.MAP_MEMORIES) + ", its unstable transient). "
+            "Cached on disk: only the generated code (theory/codegen.py), never a result.", "",
             "Equations: [equations.tex](equations.tex)" + (" ([pdf](equations.pdf))" if pdflatex_available() else ""), ""]
     return "\n".join(out)
 
@@ -115,6 +121,7 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
     tmp = tempfile.mkdtemp(prefix=".rw-report-", dir=parent)
     from rayleigh_walker.numerics import memory
     memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
+    ledger_pathmemory.start_ahead()          # the path-memory runs (calibrated path, orbit map, transient) too
     try:
         with progress.stages(names, "reproduce") as say:
             rows = []
@@ -146,6 +153,7 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
         _move_into_place(tmp, target)
     finally:
         memory.cancel_background()
+        ledger_pathmemory.cancel_ahead()
         if os.path.exists(tmp):
             shutil.rmtree(tmp, ignore_errors=True)
     return rows

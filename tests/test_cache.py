@@ -21,6 +21,7 @@ WARM = {
     "spectrum": ["spectrum", "--gamma", "2", "--initial", "1.3", "0", "0", "1.3", "--t-max", "60", "--json"],
     "orbit one-bounce": ["orbit", "--model", "one-bounce", "--json"],
     "orbit rayleigh": ["orbit", "--model", "rayleigh", "--json"],
+    "orbit path-memory": ["orbit", "--model", "path-memory", "--max-radius", "0.005", "--json"],
     "analyze built-in": ["analyze", "--model", "rotating-bath", "--json"],
     "analyze file": ["analyze", "--model-file", str(ROOT / "examples" / "my_model.py"), "--json"],
 }

@@ -30,6 +30,14 @@ KEYS = [
     "rayleigh-reduction-one-bounce:tone_rayleigh", "rayleigh-reduction-one-bounce:radius_ratio",
     "rayleigh-reduction-one-bounce:eps_bound",
     "friction-laws:Gamma", "friction-laws:response_bessel-friction_20", "friction-laws:response_memory-friction_20",
+    "rayleigh-from-path-memory:u_M7", "rayleigh-from-path-memory:quintic_over_cubic_M7",
+    "orbit-prefactor-path-memory:a_M7", "orbit-prefactor-path-memory:paper_value",
+    "orbit-prefactor-path-memory:part:0.tolerance", "orbit-prefactor-path-memory:Me_band_lo",
+    "orbit-prefactor-path-memory:Me_band_hi", "orbit-prefactor-path-memory:paper_value",
+    "orbit-prefactor-path-memory:Me_a_1p2",
+    "low-memory-regime:Me_radius_5pct", "low-memory-regime:radius_deviation_M7", "low-memory-regime:rate_deviation_M7",
+    "low-memory-regime:S_M_over_R_M7", "short-memory-linear-stability:damping_ratio_M7",
+    "short-memory-linear-stability:unstable_fraction_Me40",
 ]
 
 

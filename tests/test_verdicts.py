@@ -34,6 +34,10 @@ EXPECTED = {
     "orbit-prefactor": NOT_REPRODUCED,
     "rayleigh-reduction-one-bounce": PARTLY,
     "friction-laws": PARTLY,
+    "rayleigh-from-path-memory": REPRODUCED,
+    "orbit-prefactor-path-memory": PARTLY,
+    "low-memory-regime": NOT_REPRODUCED,
+    "short-memory-linear-stability": REPRODUCED,
 }
 
 TOL = Tolerance.named(0.1, "test tolerance")
