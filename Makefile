@@ -29,6 +29,7 @@ benchmark: $(VENV)/.installed-test
 	$(BIN)/python benchmarks/bench_derive.py
 	$(BIN)/python benchmarks/bench_floquet.py
 	$(BIN)/python benchmarks/bench_onebounce.py
+	$(BIN)/python benchmarks/bench_pathmemory.py
 	$(BIN)/python benchmarks/bench_reproduce.py
 	$(BIN)/python benchmarks/bench_startup.py
 	$(BIN)/python benchmarks/bench_sweep.py

@@ -22,7 +22,7 @@ def main():
                             f"{d}/report", "--quiet"], check=True, stdout=subprocess.DEVNULL)
             times.append(time.perf_counter() - t0)
     print(f"rayleigh-walker reproduce ({n} run(s)): median {statistics.median(times):.1f} s "
-          f"(target < 120 s on 2 cores)")
+          f"(target < 150 s on 2 cores)")
 
 
 if __name__ == "__main__":

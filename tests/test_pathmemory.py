@@ -243,3 +243,13 @@ def test_cli_bad_input_exits_2(args, name):
     assert r.returncode == 2
     assert name in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_sigma_taylor_equals_sympy_series():
+    """The polynomial-algebra Taylor expansion of the co-rotating kernels against sympy.series."""
+    import sympy as sp
+    from rayleigh_walker.theory import pathmemory as tpm
+    _, _, B0, Md = tpm.corotating_kernels()
+    for e in (B0[0, 0], Md[1, 0], Md[0, 1]):
+        ref = sp.expand(sp.series(e, tpm.sigma, 0, 4).removeO())
+        assert sp.expand(tpm.sigma_taylor(e, 4) - ref) == 0

@@ -375,15 +375,21 @@ def half_angle(expr):
 def check_half_angle(original, rewritten, points: int = 8) -> bool:
     """original == rewritten at random (R, Omega, sigma) with sin(Omega sigma/2) of both signs (30 digits)."""
     import random
+
+    import mpmath
     rng = random.Random(7)
     syms = sorted((original.free_symbols | rewritten.free_symbols) - {sigma}, key=str)
-    for i in range(points):
-        vals = {s_: sp.Float(rng.uniform(0.4, 1.7), 30) for s_ in syms}
-        w_ = vals.get(Omega, 1)
-        vals[sigma] = sp.Float(((0.3 + 2.2 * i / points) * 2 * sp.pi / w_ * rng.uniform(0.9, 1.1)).evalf(30), 30)
-        a_, b_ = complex(sp.N(original.subs(vals), 30)), complex(sp.N(rewritten.subs(vals), 30))
-        if abs(a_ - b_) > 1e-20 * max(1.0, abs(a_)):
-            return False
+    f_a = sp.lambdify(syms + [sigma], original, modules="mpmath")
+    f_b = sp.lambdify(syms + [sigma], rewritten, modules="mpmath")
+    with mpmath.workdps(30):
+        for i in range(points):
+            vals = {s_: mpmath.mpf(rng.uniform(0.4, 1.7)) for s_ in syms}
+            w_ = vals.get(Omega, 1)
+            t = (0.3 + 2.2 * i / points) * 2 * mpmath.pi / w_ * mpmath.mpf(rng.uniform(0.9, 1.1))
+            args = [vals[s_] for s_ in syms] + [t]
+            a_, b_ = complex(f_a(*args)), complex(f_b(*args))
+            if abs(a_ - b_) > 1e-20 * max(1.0, abs(a_)):
+                return False
     return True
 
 
@@ -611,6 +617,45 @@ def corotating_kernels():
     return L0, L1, hB, hM
 
 
+def sigma_taylor(e, order: int):
+    """The Taylor polynomial of a co-rotating kernel e(sigma) to sigma^(order - 1), by polynomial algebra:
+    sin and cos of the half angle h = Omega sigma/2 become symbols S, C, each Bessel function J_n(z) its power
+    series (z is a multiple of S, so terms past S^(order + 2) cannot reach sigma^(order - 1) even after the
+    1/S^3 of the kernels), C^2 = 1 - S^2 reduces the rational function, whose denominator is then free of S
+    (checked), and S^i, C take the truncated series of sin h, cos h. Equal to sympy.series (a test compares),
+    which reaches it through its general nseries machinery ten times slower on these kernels."""
+    h = Omega * sigma / 2
+    Ss, Cs = sp.symbols("S_h C_h")
+    K = order // 2 + 3
+
+    def J(n, z):
+        n = int(n)
+        return sum((-1) ** k * (z / 2) ** (2 * k + n) / (sp.factorial(k) * sp.factorial(k + n)) for k in range(K))
+    e1 = e.subs({sp.cos(h): Cs, sp.sin(h): Ss}).replace(sp.besselj, J)
+    if e1.has(sigma):
+        raise ValueError(f"sigma_taylor: the kernel depends on sigma other than through sin, cos of {h}")
+    num, den = sp.fraction(sp.cancel(sp.together(e1)))
+    mod = sp.Poly(Cs**2 - 1 + Ss**2, Cs)
+    num, den = sp.Poly(num, Cs).rem(mod), sp.Poly(den, Cs).rem(mod)
+    if den.degree() > 0 or den.as_expr().has(Ss):
+        raise ValueError(f"sigma_taylor: the denominator {den.as_expr()} still depends on the half angle")
+
+    def trunc(x):
+        x = sp.expand(x)
+        return sum(x.coeff(sigma, k) * sigma**k for k in range(order))
+    sin_s = trunc(sp.series(sp.sin(h), sigma, 0, order).removeO())
+    cos_s = trunc(sp.series(sp.cos(h), sigma, 0, order).removeO())
+    powers = [sp.Integer(1)]
+    for _ in range(order - 1):                    # S^i starts at sigma^i: S^order and beyond do not contribute
+        powers.append(trunc(powers[-1] * sin_s))
+    total = 0
+    for (j,), cj in zip(num.monoms(), num.coeffs()):
+        part = sum(ci * powers[i] for (i,), ci in zip(sp.Poly(cj, Ss).monoms(), sp.Poly(cj, Ss).coeffs())
+                   if i < order)
+        total += part * (cos_s if j == 1 else 1)
+    return trunc(total / den.as_expr())
+
+
 @lru_cache(maxsize=None)
 def short_memory() -> Derived:
     """'path-memory-short-memory': the characteristic matrix, its kernels expanded in sigma and integrated
@@ -624,22 +669,31 @@ def short_memory() -> Derived:
     tr.premise("the co-rotating linearisation of the path memory (corotating-characteristic): C(lambda) = lambda^2 I - "
                "lambda L_1 - L_0 - integral B_0 w - integral M_d w e^{-lambda sigma}", sp.Tuple(L0, L1, B0, Md))
     order = 4
-    sB = tr.apply("series", f"B_0(sigma) and M_d(sigma) in powers of sigma, to sigma^{order - 1}",
-                  lambda _: sp.Tuple(B0.applyfunc(lambda e: sp.expand(sp.series(e, sigma, 0, order).removeO())),
-                                     Md.applyfunc(lambda e: sp.expand(sp.series(e, sigma, 0, order).removeO()))), None)
+    sB = tr.apply("series", f"B_0(sigma) and M_d(sigma) in powers of sigma, to sigma^{order - 1} (sigma_taylor: "
+                  "the Bessel, sine and cosine series, C^2 = 1 - S^2)",
+                  lambda _: sp.Tuple(B0.applyfunc(lambda e: sigma_taylor(e, order)),
+                                     Md.applyfunc(lambda e: sigma_taylor(e, order))), None)
     sB0, sMd = sB
     IB = sB0.applyfunc(lambda e: sum(e.coeff(sigma, p) * sp.factorial(p) * T_M ** (p + 1) for p in range(order)))
-    K = sMd.applyfunc(lambda e: sum(e.coeff(sigma, p) * sp.factorial(p) / (lam + 1 / T_M) ** (p + 1) for p in range(order)))
+    # p!/(lambda + 1/T_M)^(p+1) = p! T_M^(p+1) (1 + lambda T_M)^(-p-1), the binomial series to T_M^order
+    K = sMd.applyfunc(lambda e: sum(e.coeff(sigma, p) * sp.factorial(p) * T_M ** (p + 1)
+                                    * sum(sp.binomial(-p - 1, k) * (lam * T_M) ** k for k in range(order - p))
+                                    for p in range(order)))
     C = lam**2 * sp.eye(2) - lam * L1 - L0 - IB - K
     tr.record("integrate", "term by term: integral sigma^p e^{-sigma/T_M} = p! T_M^(p+1), integral sigma^p "
-              "e^{-(lambda + 1/T_M) sigma} = p!/(lambda + 1/T_M)^(p+1)", C)
+              "e^{-(lambda + 1/T_M) sigma} = p!/(lambda + 1/T_M)^(p+1) = p! T_M^(p+1) sum_k binom(-p-1, k) "
+              "(lambda T_M)^k, to T_M^4", C)
     dM = sp.Symbol("delta_M", positive=True)
 
     def in_T_M(e, top):
         e = sp.series(sp.together(e.subs(Me, dM * Me)), dM, 0, top + 1).removeO()
         return sp.expand(e)
-    Cs = tr.apply("series", "in powers of T_M at fixed lambda, R, Omega (Me -> delta Me, series in delta to delta^4)",
-                  lambda e: e.applyfunc(lambda c: in_T_M(S.m * c, 4)), C)
+
+    def poly_in_T_M(e, top):                    # C is a polynomial in T_M now: truncate it
+        P = sp.Poly(sp.expand(e.subs(Me, dM * Me)), dM)   # raises if a negative power of T_M is left
+        return sum(P.coeff_monomial(dM**k) * dM**k for k in range(top + 1))
+    Cs = tr.apply("series", "in powers of T_M at fixed lambda, R, Omega (Me -> delta Me, to delta^4)",
+                  lambda e: e.applyfunc(lambda c: poly_in_T_M(S.m * c, 4)), C)
     red = rayleigh_reduction_model()
     A0, _, _, _ = corotating.matrices(red, 1, closed=False)
     CR = lam**2 * sp.eye(2) - lam * A0[2:, 2:] - A0[2:, :2]

@@ -60,8 +60,9 @@ def derive(name: str) -> list:
     return list(DERIVATIONS[name]().values())
 
 
-#: derivations that need nothing of the linearisation chain; derivations.equations runs them beside the rest
-INDEPENDENT = ("appendix", "energy", "orbits", "one-bounce", "path-memory")
+#: derivations that need nothing of the linearisation chain; derivations.equations runs them beside the rest.
+#: The path memory alone takes about as long as all the others (8 s of 16 s on one core), so it goes alone.
+INDEPENDENT = ("path-memory",)
 
 
 def derive_many(names) -> dict:
