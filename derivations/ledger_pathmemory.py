@@ -117,15 +117,19 @@ def _rayleigh_from_path_memory():
               f"friction) at eps^0 and the added mass at eps^1, eps = Omega T_M (memory length over the curvature radius); "
               f"the first dropped terms are, relative to the last kept ones, {nxt.equation.rhs[0]} (quintic/cubic) and "
               f"eps (jerk/added mass). For the paper's drop at M = {M_EXP:g} (calibrated path): u = {q.u:.3f}, so the "
-              f"quintic term is {r_u:.2f} times the cubic, and eps = {r_eps:.4f}: the expansion in eps is good, the one in "
-              f"u is not; the quintic term stays below 10% of the cubic only for u < {u_small:.2f}, Me < {me_small:.2f} "
+              f"quintic term is {r_u:.2f} times the cubic, and eps = {r_eps:.4f}"
+              + ("" if not (r_u > 1 and r_eps < 0.1) else ": the first dropped term in eps is below a tenth of the "
+                 "last kept one, the first dropped term in u is larger than the last kept one")
+              + f"; the quintic term stays below 10% of the cubic only for u < {u_small:.2f}, Me < {me_small:.2f} "
               "at this drop")
     checks = (Check("free speed: the closed form against brentq on the balance integrated by scipy quad (rel.)",
                     _free_speed_check(), 1e-9),)
     return Outcome(None, parts, detail, checks,
                    numbers={"u_M7": q.u, "quintic_over_cubic_M7": r_u, "eps_M7": r_eps, "Me_u_small": me_small},
-                   summary=f"The expansion of the path-memory force in the memory time gives Eq. (2) exactly, with the "
-                           f"mass m + m_a, at order T_M^4 (u^3 and eps^1); at the paper's M = {M_EXP:g} the expansion "
+                   summary=("The expansion of the path-memory force in the memory time gives Eq. (2) exactly, with "
+                            "the mass m + m_a, at order T_M^4 (u^3 and eps^1)" if d.comparison.agrees else
+                            "The expansion of the path-memory force in the memory time differs from Eq. (2)")
+                           + f"; at the paper's M = {M_EXP:g} the expansion "
                            f"parameter u = k_F V_0 T_M is {q.u:.2f}, so the first dropped term is {r_u:.1f} times the "
                            f"last kept one.")
 
@@ -156,8 +160,9 @@ def _prefactor_path_memory():
               f"{paper.GAMMA_EXPERIMENT.text}); the exact orbit (memory integrals, Newton on both balances) gives "
               + ", ".join(f"Me = {q.Me:g}: a = {q.a:.4f}" for q in path if q.Me in (0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 20.0))
               + f". {where}. The low-memory series sqrt(1 + (m_a/m)(1 + u^2)^(-3/2)) is within {series_err:.1e} of the "
-              "exact a everywhere on the path (eps <= 0.14): a is the radial term. a falls with memory because the "
-              "factor (1 + u^2)^(-3/2) (u = k_F V_0 T_M) outruns the growth of m_a/m")
+              f"exact a everywhere on the path (eps <= {max(q.eps for q in path):.2f})"
+              + (": a is the radial term" if series_err < 1e-3 else "")
+              + ("; a falls monotonically with memory on the path" if all(x > y for x, y in zip(a, a[1:])) else ""))
     worst = max(q.residual_quad for q in path)
     checks = (Check("orbit balances at every computed orbit, integrated by scipy quad period by period (max rel.)",
                     worst, 1e-9),)
@@ -167,9 +172,10 @@ def _prefactor_path_memory():
     if me_lo is not None and me_hi is not None:
         numbers |= {"Me_band_lo": me_lo, "Me_band_hi": me_hi}
     return Outcome(q7.a, parts, detail, checks, numbers=numbers,
-                   summary=(f"The radial term does give a = {A}, but at Me = {me_lo:.2f} to {me_hi:.2f} (a = 1.2 at "
-                            f"Me = {me_star:.2f}), not at the experiments' M = {M_EXP:g}, where a = {q7.a:.3f}, for the "
-                            "paper's drop." if me_star is not None else
+                   summary=(f"The radial term does give a = {A}, at Me = {me_lo:.2f} to {me_hi:.2f} (a = 1.2 at "
+                            f"Me = {me_star:.2f}); at the experiments' M = {M_EXP:g} a = {q7.a:.3f}"
+                            + (", outside it, for the paper's drop." if not parts[0].holds else ".")
+                            if me_star is not None and me_lo is not None and me_hi is not None else
                             f"The radial term gives a = {q7.a:.3f} at M = {M_EXP:g} and never {A} on the path."))
 
 
@@ -219,8 +225,7 @@ def _low_memory_regime():
                      for (name, band), v in lim.items())
     detail = (f"the Rayleigh reduction (mass m + m_a, gamma_0 of the low-memory expansion, the exact V_0: Eq. (2) with "
               f"omega_M^2 = kappa/(m + m_a), T_V = (m + m_a)/gamma_0) against the path memory along the calibrated "
-              f"path: {rows}. At the 5% limit (Me = {me5}) S_M/R = {ratio5:.4f}: the deviations grow with "
-              "u = k_F V_0 T_M (2 pi times the memory length over lambda_F), not with S_M/R; per Me (radius, rate, tone): "
+              f"path: {rows}. At the 5% limit (Me = {me5}) S_M/R = {ratio5:.4f}; per Me (radius, rate, tone): "
               + "; ".join(f"{Me:g}: " + "/".join(f"{x:.2g}" for x in dv) for Me, dv in devs.items()))
     numbers = {f"Me_{name}_{int(band * 100)}pct": v for (name, band), v in lim.items() if v is not None}
     numbers |= {"S_M_over_R_at_5pct": ratio5 if ratio5 is not None else float("nan"), "S_M_over_R_M7":
@@ -233,8 +238,8 @@ def _low_memory_regime():
                    summary=f"The Rayleigh reduction stays within 5% of the path memory only up to Me = {me5} "
                            f"(S_M/R = {ratio5:.3f} there); at M = {M_EXP:g} its convergence rate is off by "
                            f"{devs[M_EXP][1]:.0%} and its radius by {devs[M_EXP][0]:.0%} while S_M/R = "
-                           f"{q7.memory_over_radius:.3f}: the memory length below the curvature radius is not what "
-                           "decides.")
+                           f"{q7.memory_over_radius:.3f}" + (": a memory length below the curvature radius does not keep "
+                           "the reduction within 5%." if not holds_inside else "."))
 
 
 # --- short-memory-linear-stability --------------------------------------------------------------------------
@@ -262,15 +267,21 @@ def _short_memory_stability():
                                                                                    if not q.stable)))),
     from rayleigh_walker.theory import corotating
     kept = corotating.rotation_is_null(tpm.model(), 1)
+    first, full = (1 - PM.ETA) * PM.STAGES[0], 1 - PM.ETA
     detail = (f"the rotation root lambda = 0 is kept exactly by any rotation-invariant force (the identity (B_0 + M_d)"
-              f"(0, R) = J b holds under the memory integral, point by point: {kept}), so no term of higher symmetry "
-              f"removes it. The zeros of the path-memory characteristic function (argument principle, Newton) right of "
-              f"-1/(2 T_M): on the calibrated path the rightmost non-rotation root has -Re = "
+              f"(0, R) = J b holds under the memory integral, point by point: {kept})"
+              + (", so no term of higher symmetry removes it" if kept else "")
+              + f". The rightmost other zero of the path-memory characteristic function (argument principle in a box "
+              f"right of -{first:.3g}/T_M, widened to -{full:.3g}/T_M when it holds the rotation root alone; Newton): on "
+              "the calibrated path it has -Re = "
               + ", ".join(f"{q.rate:.3g}/s (Me = {q.Me:g})" for q in path if q.Me in (0.5, 2.0, 7.0, 20.0))
-              + f", against the Rayleigh reduction's {q7.rate_rayleigh:.3g}/s (which is strictly stable too, "
-              f"Routh-Hurwitz): at M = {M_EXP:g} the path memory damps the slow pair {q7.rate / q7.rate_rayleigh:.1f} "
-              f"times faster. {sm.comparison.detail}: the extra damping is beyond the Rayleigh reduction. Where it "
-              f"does not hold: the stated drop of models/path_memory.py at high memory, " + "; ".join(rows))
+              + f", against the Rayleigh reduction's {q7.rate_rayleigh:.3g}/s"
+              + (" (stable too)" if q7.rate_rayleigh > 0 else "")
+              + f": at M = {M_EXP:g} the path memory damps the slow pair {q7.rate / q7.rate_rayleigh:.1f} "
+              f"times faster. {sm.comparison.detail}"
+              + (": the extra damping is beyond the Rayleigh reduction" if sm.comparison.agrees and
+                 q7.rate > q7.rate_rayleigh else "")
+              + ". At high memory, the stated drop of models/path_memory.py: " + "; ".join(rows))
     numbers = {"rate_M7": q7.rate, "rate_rayleigh_M7": q7.rate_rayleigh, "damping_ratio_M7": q7.rate / q7.rate_rayleigh}
     numbers |= {f"unstable_fraction_Me{int(Me)}": v for Me, v in unstable_frac.items() if v == v}
     tr = r["transient"]
@@ -280,8 +291,10 @@ def _short_memory_stability():
         checks = (Check(f"growth rate of an unstable orbit (stated drop, Me = {TRANSIENT_MEMORY:g}) measured by the "
                         "integrator against its rightmost root (rel.)", abs(tr["measured"][0] / pred - 1), 0.03),)
     return Outcome(None, parts, detail, checks, numbers=numbers,
-                   summary=f"At short memory the path-memory linearisation is strictly stable apart from the rotation "
-                           f"root, and at M = {M_EXP:g} it damps the slow pair {q7.rate / q7.rate_rayleigh:.1f} times "
+                   summary=("On the calibrated path (Me = {:g} to {:g}) the path-memory linearisation is strictly "
+                            "stable apart from the rotation root".format(path[0].Me, path[-1].Me) if stable_all else
+                            "On the calibrated path the path-memory linearisation is not strictly stable everywhere")
+                           + f", and at M = {M_EXP:g} it damps the slow pair {q7.rate / q7.rate_rayleigh:.1f} times "
                            f"faster than the Rayleigh reduction; at high memory, for the stated drop, "
                            + ", ".join(f"{100 * f:.0f}% (Me = {Me:g})" for Me, f in unstable_frac.items() if f == f)
                            + " of the sampled orbits are unstable.")
