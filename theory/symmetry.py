@@ -98,9 +98,9 @@ def equivariance(model: PlanarModel) -> Derived:
         if not ok:
             raise NotEquivariant(f"model {model.name!r} is not rotation equivariant: its memory integrand is not "
                                  f"(G b = ({sp.sstr(sp.simplify(hx))}, {sp.sstr(sp.simplify(hy))}), not 0)")
-    G = sp.Symbol("G_a")
+    G = sp.MatrixSymbol("G_a", 2, 1)          # the generator applied to a: a 2-vector
     return tr.done("rotation-equivariance", f"{model.name}: a(R x, R v) = R a(x, v) for every rotation R",
-                   sp.Eq(G, sp.Matrix([0, 0])), premises=())
+                   sp.Eq(G, sp.ZeroMatrix(2, 1), evaluate=False), premises=())
 
 
 @lru_cache(maxsize=None)
