@@ -216,8 +216,8 @@ def _low_memory_regime():
     inside = [q for q in path if q.memory_over_radius < 1]
     holds_inside = all(max(devs[q.Me]) <= 0.05 for q in inside)
     parts = (exact("the Rayleigh reduction's radius, rate and f_1^+ stay within 5% wherever S_M < R", holds_inside,
-                   f"S_M/R < 1 at every computed Me (up to {path[-1].Me:g}: S_M/R = {path[-1].memory_over_radius:.3f}); "
-                   f"within 5% only up to Me = {me5}"),
+                   f"S_M/R < 1 at {len(inside)} of the {len(path)} computed Me (largest S_M/R = "
+                   f"{max(q.memory_over_radius for q in path):.3f}); all three within 5% up to Me = {me5}"),
              exact(f"within 5% at the experiments' M = {M_EXP:g} (S_M/R = {q7.memory_over_radius:.3f})",
                    max(devs[M_EXP]) <= 0.05, "deviations (radius, rate, f_1^+) = "
                    + ", ".join(f"{v:.3g}" for v in devs[M_EXP])))
