@@ -26,7 +26,15 @@ from typing import Callable
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.integrate._ivp.rk import Dop853DenseOutput, RkDenseOutput
+
+try:
+    # Private, and imported on purpose: scipy's public OdeSolution evaluates a step's interpolant through
+    # its own call (~3x slower in the delay RHS, where it runs at every stage), and the coefficients the
+    # monomial rewrite in _monomial_form needs exist only on these classes. If a scipy release moves or
+    # changes them, _dense_lookup falls back to the public interpolants (tests/test_delay.py compares both).
+    from scipy.integrate._ivp.rk import Dop853DenseOutput, RkDenseOutput
+except ImportError:                                # pragma: no cover - depends on the scipy release
+    Dop853DenseOutput = RkDenseOutput = None
 
 from rayleigh_walker.theory.validation import ParameterError, finite_real
 
@@ -241,8 +249,11 @@ def _dense_lookup(sol) -> Callable[[float], np.ndarray]:
 def _monomial_form(interps):
     """(t_old, 1/h, C, exponents) with s(t) = x**exponents @ C[i] on step i, x = (t - t_old)/h.
 
-    Exact rewrites of scipy's Dop853DenseOutput and RkDenseOutput; None for other interpolants.
+    Exact rewrites of scipy's Dop853DenseOutput and RkDenseOutput; None for other interpolants, or when
+    scipy no longer has those classes where they were.
     """
+    if Dop853DenseOutput is None:
+        return None
     if all(type(p) is Dop853DenseOutput for p in interps):
         F = np.stack([p.F for p in interps])                  # (m, 7, n), nested form
         poly = np.einsum("ji,min->mjn", _dop853_to_monomial(F.shape[1]), F)

@@ -242,3 +242,17 @@ def test_4000_intervals_4d():
     other = integrate_dde(f, linear_history([1, 0, 0.5, 0], [0, 0, 0, 0]), 0.025, 100.0, method="RK45",
                           rtol=1e-10, atol=1e-12, error_estimate=False)
     assert np.abs(tr(100.0) - other(100.0)).max() < 1e-7
+
+
+@pytest.mark.parametrize("method", ["DOP853", "RK45", "RK23"])
+def test_dense_lookup_equals_the_public_interpolant(method):
+    """The monomial rewrite of scipy's interpolants (numerics.delay._dense_lookup) against OdeSolution(t)."""
+    from scipy.integrate import solve_ivp
+
+    from rayleigh_walker.numerics.delay import _dense_lookup, _monomial_form
+    sol = solve_ivp(lambda t, y: [y[1], -y[0] - 0.3 * y[1] ** 3], (0, 7), [1.0, 0.0], method=method,
+                    dense_output=True, rtol=1e-8).sol
+    assert _monomial_form(sol.interpolants) is not None       # the fast path is the one tested
+    at = _dense_lookup(sol)
+    for t in np.linspace(0, 7, 101):
+        assert np.allclose(at(t), sol(t), rtol=1e-13, atol=1e-14)
