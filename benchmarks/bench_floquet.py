@@ -45,7 +45,7 @@ def worst(results):
 
 def main():
     mono.exact(1.0)
-    linearization.lambdified_matrix()
+    mono.paper_matrix(1.0)(0.0)                  # the generated A(t) loaded before the clock starts
     argv = ["floquet", "--json", "--gamma", *[repr(float(g)) for g in GRID]]
     t0 = time.perf_counter()
     buf = io.StringIO()
@@ -59,7 +59,7 @@ def main():
     pl = [plain(float(g)) for g in GRID]
     t_plain = time.perf_counter() - t0
     wt, wp = worst(tool), worst(pl)
-    print(f"grid: 64 log-spaced Gamma in [1e-2, 1e3]; errors relative (absolute where the exact part is 0)")
+    print("grid: 64 log-spaced Gamma in [1e-2, 1e3]; errors relative (absolute where the exact part is 0)")
     print(f"{'':28s} {'wall [s]':>9s} " + " ".join(f"{m:>10s}" for m in mono.MODES))
     print(f"{'toolkit (floquet CLI)':28s} {t_tool:9.2f} " + " ".join(f"{wt[m]:10.1e}" for m in mono.MODES))
     print(f"{'plain DOP853 1e-12 + eig':28s} {t_plain:9.2f} " + " ".join(f"{wp[m]:10.1e}" for m in mono.MODES))

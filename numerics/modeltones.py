@@ -30,7 +30,6 @@ def _taylor(cm, sense, R, W, p, N, dps):
     if poly is not None:                       # a polynomial force: the exact coefficients
         with mpmath.workdps(dps):
             rows = poly(R, W, *p)
-        zero = (0,) * 6
         return [{m: mpmath.mpc(c) for m, c in row.items()} for row in rows]
     f = cm.rows(sense)
     if f is None:

@@ -1,7 +1,6 @@
 """The model pipeline: a user's file in, the analysis out; built-in models; one-line errors for bad input."""
 import json
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path

@@ -21,7 +21,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
-from .derived import Comparison, Derived, Trace, compare
+from .derived import Comparison, Derived, Trace
 from .planar import PlanarModel
 from .symmetry import equivariance
 
@@ -149,11 +149,3 @@ def _compare_printed(model, rows, printed, tr) -> Comparison:
         detail += f"; in SI R = {sp.sstr(phys.rhs)}"
     return Comparison(sp.Eq(sp.Symbol("orbits"), sp.Tuple(*[sp.Tuple(*w) for w in sorted(want, key=str)])),
                       agrees, detail)
-
-
-@lru_cache(maxsize=None)
-def lambdified_balances(model: PlanarModel, sense: int, backend: str = "mpmath"):
-    """(R, V, *parameters) -> (radial, tangential) at sense `sense` (generated code)."""
-    (b,) = [b for b in balances(model) if b.sense == sense]
-    mods = "mpmath" if backend == "mpmath" else ["numpy", "scipy"]
-    return sp.lambdify((R, V) + model.symbols, [b.radial, b.tangential], modules=mods)

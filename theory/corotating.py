@@ -27,7 +27,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
-from .derived import Comparison, Derived, Trace, is_zero
+from .derived import Derived, Trace, is_zero
 from .planar import PlanarModel
 from .symmetry import equivariance
 

@@ -54,10 +54,6 @@ STATE = (x, y, vx, vy)
 DELAYED = (xd, yd)
 
 
-def _rot(angle):
-    return sp.Matrix([[sp.cos(angle), -sp.sin(angle)], [sp.sin(angle), sp.cos(angle)]])
-
-
 # --- the model -------------------------------------------------------------------------------
 
 def wave_field():
@@ -80,11 +76,6 @@ def _force_trace():
 def wave_force():
     """F_wave(r, r_d) as a 2-vector in x, y, x_d, y_d (derived)."""
     return _force_trace()[1]
-
-
-def _force_of_chord(D):
-    """The derived force with Delta = r - r_d replaced by the 2-vector D (it depends on Delta only)."""
-    return wave_force().subs({xd: x - D[0], yd: y - D[1]}, simultaneous=True).applyfunc(sp.expand)
 
 
 @lru_cache(maxsize=None)
@@ -227,16 +218,6 @@ def calibration():
 
 
 # --- linearisation in the rotating frame: the pipeline's co-rotating step (theory.corotating) ----------
-
-def linearised_delay_system():
-    """(trace, A_0, A_1, steady residual): s' = A_0 s + A_1 s(t - T_F), s = (u_1, u_2, u_1', u_2'), about
-    q = (R, 0), in R, Omega and the parameters: the co-rotating step of the pipeline (only its delay term is
-    particular to this model)."""
-    from .corotating import derive as derive_corot, matrices
-    d = derive_corot(model())
-    A0, A1, steady, _ = matrices(model(), 1, closed=False)
-    return Trace(list(d["corotating-matrix"].steps)), A0, A1, steady
-
 
 # --- derivation entry ------------------------------------------------------------------------
 

@@ -542,7 +542,6 @@ def prefactor() -> Derived:
     Fr_ser = tr.apply("integrate", "term by term, integral z^p J_n(u z) e^{-z} dz = (-1)^p d^p/ds^p L[J_n(u z)](1)",
                       lambda e: sp.expand(sum(_moment_integral(e.coeff(eps, k)) * eps**k for k in range(4))), ser)
     # F_r/(m R Omega^2) with m R Omega^2 = m u eps/(k_F T_M^2): (C k_F T_M^3/m) Fr_ser/(u eps)
-    ma = low_memory_coefficients()["m_a"]
     ratio = sp.expand(Fr_ser / (u * eps))          # times 2 m_a/m, since C k_F T_M^3 = 2 m_a
     lead = sp.simplify(2 * ratio.coeff(eps, 0))
     nxt = sp.simplify(2 * ratio.coeff(eps, 2))
@@ -586,7 +585,6 @@ def prefactor_series():
 def rayleigh_reduction_model():
     """The Rayleigh reduction as a PlanarModel: (m + m_a) x'' = -kappa x + gamma_0 v (1 - |v|^2/V_0^2), with the
     coefficients of the low-memory expansion in the path-memory parameters (`rayleigh_reduction`)."""
-    from .planar import PlanarModel
     r = rayleigh_reduction()
     M = S.m + r["m_a"]
     sp2 = vx**2 + vy**2
@@ -650,8 +648,7 @@ def sigma_taylor(e, order: int):
         powers.append(trunc(powers[-1] * sin_s))
     total = 0
     for (j,), cj in zip(num.monoms(), num.coeffs()):
-        part = sum(ci * powers[i] for (i,), ci in zip(sp.Poly(cj, Ss).monoms(), sp.Poly(cj, Ss).coeffs())
-                   if i < order)
+        part = sum(ci * powers[i] for (i,), ci in sp.Poly(cj, Ss).terms() if i < order)
         total += part * (cos_s if j == 1 else 1)
     return trunc(total / den.as_expr())
 

@@ -204,7 +204,7 @@ def reduced_orbit(A, dps: int = 30):
         raise ValueError(f"A={A}: the radial amplitude must be positive")
     with mpmath.workdps(dps):
         K, rm, rp = _turning_points(A, dps)
-        c, h = (rp + rm) / 2, (rp - rm) / 2
+        h = (rp - rm) / 2
 
         def one_minus_U(ph):
             if ph >= 0:   # near r+

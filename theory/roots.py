@@ -382,7 +382,12 @@ def x_frequencies(model: PlanarModel, backend: str = "numpy", sense: int = 1):
     """parameter -> {mode: frequency of x(t)} in units of the orbital frequency, |s + Im lambda/Omega|.
 
     A mode e^{lambda t} of the co-rotating perturbation appears in x(t) = Re(R e^{i s Omega t}(1 + w)) at
-    |s + Im lambda/Omega|: 1 for the real and rotation modes, 1 +- omega for the pair."""
+    |s + Im lambda/Omega|: 1 for the real and rotation modes, 1 +- omega for the pair. The paper's model goes
+    through the cache (theory.generated.paper_x_frequencies)."""
+    from .models import get
+    if model.name == PAPER and model is get(PAPER) and sense == 1:
+        from .generated import paper_x_frequencies
+        return paper_x_frequencies(backend)
     from .linearize import _orbit
     par = parameter_of(model)
     Wv = _orbit(model, sense).get(S.Omega, S.Omega)

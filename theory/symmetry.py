@@ -21,7 +21,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .derived import Derived, Trace
+from .derived import Derived, Trace, is_zero
 from .planar import ModelError, PlanarModel
 
 
@@ -40,11 +40,6 @@ def generator(model: PlanarModel, expr) -> sp.Expr:
     return sp.Add(*[p[0] * sp.diff(expr, p[1]) - p[1] * sp.diff(expr, p[0]) for p in _pairs(model)])
 
 
-def _is_zero(e) -> bool:
-    e = sp.expand(e)
-    return e == 0 or sp.simplify(e) == 0
-
-
 def _quarter_turn(model: PlanarModel, expr):
     """expr at the state rotated by 90 degrees: (x, y) -> (-y, x) for every pair."""
     sub = {}
@@ -60,13 +55,13 @@ def _name_failure(model: PlanarModel) -> str:
     left = list(yterms)
     for t in xterms:
         p = sp.expand(-_quarter_turn(model, t))
-        hit = next((u for u in left if _is_zero(u - p)), None)
+        hit = next((u for u in left if is_zero(u - p)), None)
         if hit is None:
             return (f"the term {sp.sstr(t)} of the x-component has no rotated partner {sp.sstr(p)} in the "
                     "y-component (equivariance needs a_y(x, y, v) = -a_x(-y, x, -v_y, v_x))")
         left.remove(hit)
         gx, gy = generator(model, t) + p, generator(model, p) - t
-        if not (_is_zero(gx) and _is_zero(gy)):
+        if not (is_zero(gx) and is_zero(gy)):
             return f"the term {sp.sstr(t)} of the x-component is not rotation-equivariant with its partner {sp.sstr(p)}"
     if left:
         return (f"the term {sp.sstr(left[0])} of the y-component has no rotated partner in the x-component "
@@ -84,7 +79,7 @@ def equivariance(model: PlanarModel) -> Derived:
                   lambda _: sp.expand(generator(model, ax) + ay), None)
     gy = tr.apply("differentiate", "y-row of the generator: G a_y - a_x", lambda _: sp.expand(generator(model, ay) - ax),
                   None)
-    ok = _is_zero(gx) and _is_zero(gy)
+    ok = is_zero(gx) and is_zero(gy)
     tr.record("check", f"both rows vanish identically: {ok}", sp.Tuple(sp.simplify(gx), sp.simplify(gy)))
     if not ok:
         raise NotEquivariant(f"model {model.name!r} is not rotation equivariant: {_name_failure(model)}")
@@ -93,7 +88,7 @@ def equivariance(model: PlanarModel) -> Derived:
         hx = tr.apply("differentiate", "memory integrand b (lagged position rotating too): G b_x + b_y",
                       lambda _: sp.expand(generator(model, bx) + by), None)
         hy = tr.apply("differentiate", "G b_y - b_x", lambda _: sp.expand(generator(model, by) - bx), None)
-        ok = _is_zero(hx) and _is_zero(hy)
+        ok = is_zero(hx) and is_zero(hy)
         tr.record("check", f"both rows vanish identically: {ok}", sp.Tuple(sp.simplify(hx), sp.simplify(hy)))
         if not ok:
             raise NotEquivariant(f"model {model.name!r} is not rotation equivariant: its memory integrand is not "
@@ -114,11 +109,11 @@ def chirality(model: PlanarModel) -> Derived:
     tr.premise("reflection M = diag(1, -1) of every planar pair: a(M x, M v) - M a(x, v)", sp.Tuple(ax, ay))
     dx = sp.expand(ax.subs(sub, simultaneous=True) - ax)
     dy = sp.expand(ay.subs(sub, simultaneous=True) + ay)
-    achiral = _is_zero(dx) and _is_zero(dy)
+    achiral = is_zero(dx) and is_zero(dy)
     if model.has_memory and achiral:
         bx, by = model.memory
-        achiral = _is_zero(sp.expand(bx.subs(sub, simultaneous=True) - bx)) and \
-            _is_zero(sp.expand(by.subs(sub, simultaneous=True) + by))
+        achiral = is_zero(sp.expand(bx.subs(sub, simultaneous=True) - bx)) and \
+            is_zero(sp.expand(by.subs(sub, simultaneous=True) + by))
     tr.record("check", f"reflection-equivariant: {achiral}", sp.Tuple(sp.simplify(dx), sp.simplify(dy)))
     return tr.done("chirality", f"{model.name}: {'achiral (both senses alike)' if achiral else 'chiral (senses differ)'}",
                    sp.Eq(sp.Symbol("chiral"), sp.false if achiral else sp.true))

@@ -37,7 +37,7 @@ from .corotating import characteristic
 from .derived import Comparison, Derived, Trace, is_zero
 from .expansion import MODE_NAMES, combos as _combos, conj_combo, expand as _expand, name_roots, origin
 from .planar import ModelError, PlanarModel
-from .roots import asymptotics, cardano, factored, names, parameter_of, precision_for
+from .roots import asymptotics, cardano, names, parameter_of
 
 T = S.tau                              # the orbital time Omega t (the paper's t for its model)
 lam = S.lam

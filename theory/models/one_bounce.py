@@ -10,7 +10,6 @@ with mu_0 and C h_0 calibrated to T_V = m/gamma_0 and the exact free speed (theo
 import math
 
 import mpmath
-import sympy as sp
 
 from .. import onebounce as ob
 from .. import paper

@@ -11,8 +11,6 @@ Me = 20, kappa = 1e-6 N/m (omega = 2.0 rad/s), g = 9.81 m/s^2. Its walking thres
 """
 import math
 
-import sympy as sp
-
 from .. import pathmemory as pm
 from .. import symbols as S
 from ..planar import PlanarModel
