@@ -41,15 +41,12 @@ def _friction_laws():
             resp = ", ".join(f"{c.delta:.0%}: {c.response:.2%}" for c in cs if c.law == law)
             rows.append(f"Gamma = {g:g}, {law}: radius response {resp}; rate ratio at 40% "
                         f"{[c for c in cs if c.law == law][-1].rate_ratio:.4f}")
-    held = [p.name for p in parts if p.holds]
-    failed = [p.name for p in parts if not p.holds]
-    reason = (f"laws matched to Gamma v (1 - v^2) by the free speed and T_V (F(1) = 0, F'(1) = -2 Gamma): "
+    reason = ("laws matched to Gamma v (1 - v^2) by the free speed and T_V (F(1) = 0, F'(1) = -2 Gamma): "
               + "; ".join(f"{k}: {v}" for k, v in LAW_TEXT.items())
               + f" (z from the paper's drop, M = {paper.MEMORY.text}). Matched so, they share the orbit and every linear "
               "root (the linearisation sees F(1) and F'(1) only), and differ only at finite amplitude. Transients "
               "from r = 1 with the speed 1 + delta (radius response = max |r_law - r_Rayleigh| / max |r_Rayleigh - 1|): "
-              + "; ".join(rows) + f". At {LIMIT:.0%} and Gamma = {G:g} the parts that hold: {', '.join(held) or 'none'}; "
-              f"fail: {', '.join(failed) or 'none'}")
+              + "; ".join(rows))
     shared = F.shared_linear_roots(G)
     ref = F.run(F.LAWS[1], LIMIT, G)
     tight = F.run(F.LAWS[1], LIMIT, G, rtol=1e-13)

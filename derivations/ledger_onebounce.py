@@ -87,8 +87,6 @@ def _reduction():
     ob_t = tr["one-bounce"]
     T_R = 2 * math.pi / p.omega
     separated = p.T_F / T_R <= paper.T_F.value / paper.T_R_MIN.value
-    held = [q.name for q in parts if q.holds]
-    failed = [q.name for q in parts if not q.holds]
     if separated and not parts[0].holds:
         verdict_text = (f"T_F/T_R = {p.T_F / T_R:.2g} is as small as the paper's bound, yet the radius differs: "
                         f"T_F << T_R is not sufficient; the radial balance needs nu << 1, i.e. eps << "
@@ -98,8 +96,7 @@ def _reduction():
     reason = (f"paper's drop at Gamma = {p.Gamma:.3g} (eps = omega T_F = {p.eps:.3g}, nu = mu_0 T_F/m = {pt.nu:.3g}): "
               f"one-bounce/Rayleigh radius {pt.radius_ratio:.4f}, orbital frequency {pt.frequency_ratio:.4f}, "
               f"slowest convergence rate {pt.rate_ratio:.4f}, f_1^+ {pt.tone_one_bounce:.5f} against "
-              f"{pt.tone_rayleigh:.5f}; agree: {', '.join(held) or 'none'}; differ: {', '.join(failed) or 'none'}. "
-              + verdict_text)
+              f"{pt.tone_rayleigh:.5f}. " + verdict_text)
     rel = max(abs(ob_t.rate / ob_t.predicted_rate - 1), abs(ob_t.final_radius / ob_t.predicted_radius - 1),
               abs(ob_t.tone / ob_t.predicted_tone - 1))
     return Outcome(pt.radius_ratio, parts, reason,
@@ -109,6 +106,5 @@ def _reduction():
                    numbers={"radius_ratio": pt.radius_ratio, "rate_ratio": pt.rate_ratio,
                             "tone_one_bounce": pt.tone_one_bounce, "tone_rayleigh": pt.tone_rayleigh,
                             "nu": pt.nu, "eps_bound": pt.eps / pt.nu, "T_F_over_T_R": p.T_F / T_R},
-                   summary=f"At the paper's drop the one-bounce model and its Rayleigh reduction agree on "
-                           f"{', '.join(held) or 'nothing'} and differ on {', '.join(failed) or 'nothing'} "
-                           f"(radius ratio {pt.radius_ratio:.2f}).")
+                   summary=f"At the paper's drop the one-bounce model's orbit radius is {pt.radius_ratio:.2f} times "
+                           "its Rayleigh reduction's.")
