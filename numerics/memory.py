@@ -163,13 +163,13 @@ def table(jobs) -> dict:
 # --- runs kept in this process, and computed ahead in a second one ---------------------------------
 
 _RUNS: dict = {}
-_PENDING: list = []          # handles of start_background (numerics.parallel.ahead)
+_BACKGROUND = parallel.Ahead()   # the job of start_background
 
 
 def _run_jobs(jobs):
-    for kind, args in jobs:          # already beside the main process: serially here, no pool of a pool
+    for kind, args in jobs:          # a task of numerics.parallel: its sweeps run serially where it runs
         if kind == "sweep":
-            memory_sweep(*args, executor=None)
+            memory_sweep(*args)
         else:
             transient_comparison(*args)
     return dict(_RUNS)
@@ -180,19 +180,14 @@ def start_background(jobs) -> bool:
     (numerics.parallel.ahead: a second core, or the executor the CLI set) while this one goes on; the first
     later call of memory_sweep or transient_comparison waits for them and keeps their results. False when
     they are already pending."""
-    if _PENDING:
-        return False
-    _PENDING.append(parallel.ahead(_run_jobs, list(jobs)))
-    return True
+    return _BACKGROUND.start(_run_jobs, list(jobs))
 
 
 def _collect() -> None:
-    while _PENDING:
-        handle = _PENDING.pop()
-        _RUNS.update(handle.result()[0])
+    for runs in _BACKGROUND.collect():
+        _RUNS.update(runs)
 
 
 def cancel_background() -> None:
     """Stop a background job that is no longer wanted (after a failure), discarding its results."""
-    while _PENDING:
-        _PENDING.pop().cancel()
+    _BACKGROUND.cancel()

@@ -16,15 +16,19 @@
   the unfinished tasks are submitted again (up to `RETRIES` times). An executor passed in that breaks is
   not ours to replace: its error is raised.
 * progress(done, total) is called as tasks finish (a tqdm bar's update, derivations.progress).
+* A task never starts a pool of its own: inside a task, executor=DEFAULT means serial (a map of a map runs
+  its inner map where the outer task runs).
 
 `start_map` is the same without waiting: it returns a handle whose `result()` collects the results in
 order later. `ahead(fn, item)` runs one task on a second core (or on the executor `using` set) while this
-process goes on: reproduce computes the one-bounce sweeps and the independent derivations that way.
+process goes on: reproduce computes the one-bounce sweeps and the independent derivations that way;
+`Ahead` keeps one such job, started once and collected once.
 fn and the items must be picklable for a process pool or a cluster: a module-level function and plain data.
 """
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextvars
 import os
 from contextlib import contextmanager
 
@@ -33,7 +37,9 @@ from rayleigh_walker.theory.validation import ParameterError
 DEFAULT = "default"
 RETRIES = 2                      # fresh local pools after a worker died, per map
 _UNSET = object()
-_CURRENT: list = [_UNSET]        # the executor that DEFAULT means here, where one is set (`using`; None: serial)
+#: the executor that DEFAULT means here, where one is set (`using`; None: serial); a context variable, so that
+#: tasks running in threads of one process (a thread pool, a Dask worker's threads) each have their own
+_CURRENT = contextvars.ContextVar("rayleigh_walker_executor", default=_UNSET)
 
 
 class _Task:
@@ -47,7 +53,7 @@ class _Task:
         import numpy  # noqa: F401  (numpy's and scipy's BLAS loaded first: a limit reaches only loaded ones)
         import scipy.linalg  # noqa: F401
         from threadpoolctl import threadpool_limits
-        with threadpool_limits(limits=1):
+        with threadpool_limits(limits=1), using(None):
             return self.fn(item)
 
 
@@ -140,7 +146,8 @@ def _resolve(executor):
     if isinstance(executor, str):
         if executor != DEFAULT:
             raise ValueError(f"executor={executor!r}: allowed: None, {DEFAULT!r} or a concurrent.futures.Executor")
-        return executor if _CURRENT[0] is _UNSET else _CURRENT[0]
+        current = _CURRENT.get()
+        return executor if current is _UNSET else current
     if executor is not None and not hasattr(executor, "submit"):
         raise ValueError(f"executor={executor!r}: allowed: None, {DEFAULT!r} or a concurrent.futures.Executor")
     return executor
@@ -175,6 +182,34 @@ def ahead(fn, item, executor=DEFAULT):
         return _Serial(fn, [item])
 
 
+class Ahead:
+    """One job computed ahead (`ahead`): `start` it once, `collect` its result once, or `cancel` it."""
+
+    def __init__(self):
+        self._pending: list = []
+
+    @property
+    def pending(self) -> bool:
+        return bool(self._pending)
+
+    def start(self, fn, item) -> bool:
+        """Start fn(item) beside this process; False (nothing started) when a job is already pending."""
+        if self._pending:
+            return False
+        self._pending.append(ahead(fn, item))
+        return True
+
+    def collect(self) -> list:
+        """[fn(item)] of the pending job, waiting for it; [] when none is pending."""
+        out = [h.result()[0] for h in self._pending]
+        self._pending.clear()
+        return out
+
+    def cancel(self) -> None:
+        while self._pending:
+            self._pending.pop().cancel()
+
+
 def map_tasks(fn, items, executor=DEFAULT, progress=None) -> list:
     """[fn(item) for item in items] on the executor, in order (see the module docstring)."""
     return start_map(fn, items, executor).result(progress)
@@ -183,12 +218,11 @@ def map_tasks(fn, items, executor=DEFAULT, progress=None) -> list:
 @contextmanager
 def using(executor):
     """Within the block, executor=DEFAULT means `executor` (the CLI sets its --workers/--scheduler choice so)."""
-    before = _CURRENT[0]
-    _CURRENT[0] = executor
+    token = _CURRENT.set(executor)
     try:
         yield executor
     finally:
-        _CURRENT[0] = before
+        _CURRENT.reset(token)
 
 
 @contextmanager

@@ -2,7 +2,6 @@
 results bit for bit, in order; a worker that dies costs its tasks a retry, not the sweep."""
 import os
 import re
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
@@ -12,7 +11,6 @@ import pytest
 
 from rayleigh_walker.numerics import monodromy as mono
 from rayleigh_walker.numerics import parallel
-from rayleigh_walker.numerics import transients as T
 
 ROOT = Path(__file__).resolve().parents[1]
 GAMMAS = [0.3, 1.0, 2.5, 7.0, 25.5, 200.0]     # at 200 a threaded BLAS would round differently (measured)
@@ -94,3 +92,22 @@ def test_no_process_pool_outside_the_one_map():
                 if pattern.search(line):
                     offenders.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
     assert not offenders, "\n".join(offenders)
+
+
+def _inner_executor(_):
+    """What executor=DEFAULT means inside a task: None (serial), so that a task never starts a pool."""
+    return parallel._resolve(parallel.DEFAULT)
+
+
+def test_a_task_never_starts_a_pool_of_its_own():
+    with ThreadPoolExecutor(2) as ex:
+        assert parallel.map_tasks(_inner_executor, [1, 2], ex) == [None, None]
+    assert parallel.map_tasks(_inner_executor, [1], None) == [None]
+    assert parallel._resolve(parallel.DEFAULT) == parallel.DEFAULT        # outside a task: unchanged
+
+
+def test_ahead_job_is_started_once_and_collected_once():
+    job = parallel.Ahead()
+    assert job.start(_slow_square, 2) and not job.start(_slow_square, 3)
+    assert job.pending and job.collect() == [4]
+    assert not job.pending and job.collect() == []
