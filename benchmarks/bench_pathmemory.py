@@ -36,10 +36,10 @@ def reference_orbits(p, r_max, per_wavelength=30, epsrel=1e-10):
     u_max = 1.02 * math.sqrt(2 * p.beta)
 
     def tan(R, W):
-        return PM.quad_balances(R, W, p, epsrel)[1]
+        return PM.quad_balances(R, W, p, epsrel, which="tangential")[1]
 
     def rad(R, W):
-        return PM.quad_balances(R, W, p, epsrel)[0]
+        return PM.quad_balances(R, W, p, epsrel, which="radial")[0]
 
     def omegas(R):
         kT = p.k_F * R * p.T_M
@@ -91,8 +91,10 @@ def orbits_benchmark():
           f"({len(caught)} quad calls warned of round-off at epsrel 1e-10)")
     print(f"  speed-up on the orbits: {t_ref / t_orb:.1f}x; with the stability included: {t_ref / (t_orb + t_stab):.1f}x "
           "(target >= 2x)")
-    res_t = max(PM.quad_residual(o.radius, o.orbital_frequency, p) for o in orbs)
-    res_r = max(PM.quad_residual(R, W, p) for R, W in ref) if ref else float("nan")
+    with warnings.catch_warnings():                       # round-off notes of quad at epsrel 1e-12: the figure
+        warnings.simplefilter("ignore", IntegrationWarning)   # printed is the residual itself
+        res_t = max(PM.quad_residual(o.radius, o.orbital_frequency, p) for o in orbs)
+        res_r = max(PM.quad_residual(R, W, p) for R, W in ref) if ref else float("nan")
     print(f"  balances by quad at the orbits (max rel.): toolkit {res_t:.1e}, reference {res_r:.1e}")
     if len(ref) == len(orbs):
         dR = max(abs(o.radius / R - 1) for o, (R, W) in zip(orbs, ref))

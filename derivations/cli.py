@@ -554,8 +554,7 @@ def cmd_orbit(args) -> int:
     if args.model == "path-memory":
         return _orbit_path_memory(args)
     from rayleigh_walker.numerics import onebounce as N
-    names = {"mass": "m", "drag": "mu_0", "wave_coupling": "Ch_0", "k_faraday": "k_F", "t_faraday": "T_F",
-             "kappa": "kappa"}
+    names = {opt[2:].replace("-", "_"): field for field, opt, _ in N.FIELDS}       # argparse dest -> field
     base = N.WalkerParameters.paper().as_dict()
     given = {names[k]: getattr(args, k) for k in names if getattr(args, k) is not None}
     p = N.WalkerParameters(**{**base, **given})
@@ -577,14 +576,13 @@ def cmd_orbit(args) -> int:
 
 def _orbit_path_memory(args) -> int:
     from rayleigh_walker.numerics import pathmemory as PM
-    names = {"mass": "m", "drag": "D", "wave_amplitude": "A", "k_faraday": "k_F", "t_faraday": "T_F",
-             "memory": "Me", "kappa": "kappa", "gravity": "g"}
+    names = {opt.replace("-", "_"): field for field, opt in PM.OPTION.items()}      # argparse dest -> field
     p = PM.PathMemoryParameters.default(**{names[k]: getattr(args, k) for k in names if getattr(args, k) is not None})
     found = PM.orbits(p, args.max_radius)
     if args.json:
         print(json.dumps({"free_speed": p.free_speed, "orbits": [o.as_json() for o in found]}, indent=2))
         return 0
-    r_max = args.max_radius or 3 * p.lambda_F
+    r_max = PM.max_radius_of(p, args.max_radius)
     print(f"path-memory, Me = {p.Me:g} (walking threshold Me_W = {p.Me_W:.4g}; beta = {p.beta:.5g}, "
           f"kappa_M = {p.kappa_M:.4g}): free speed {p.free_speed:.6g} m/s; {len(found)} orbit(s) with "
           f"R <= {r_max:.4g} m = {r_max / p.lambda_F:.3g} lambda_F")

@@ -350,11 +350,13 @@ def fig_pm_prefactor(folder, **_):
 def fig_pm_orbits(folder, **_):
     """Orbit radius R/lambda_F against Lambda = V_free/(lambda_F omega) at several Me (the stated drop): the
     branches of circular orbits, with the stability found at sampled points (filled: stable, open: unstable)."""
+    from rayleigh_walker.numerics import pathmemory as PMN
+
     from . import ledger_pathmemory as L
     r = L.runs()
     fig, ax = plt.subplots(figsize=(6.8, 5.0))
     for (Me, brs), colour in zip(r["map"].items(), ("C0", "C1", "C2", "C3")):
-        p = r["params"].__class__.default(Me=Me)
+        p = PMN.PathMemoryParameters.default(Me=Me)
         lam = lambda kap: p.free_speed / (p.lambda_F * np.sqrt(np.asarray(kap) / p.m))
         for i, b in enumerate(brs):
             br = b["branch"]
@@ -378,9 +380,11 @@ def fig_pm_orbits(folder, **_):
 def fig_pm_transient(folder, **_):
     """An unstable orbit of the stated drop: |r/R - 1| of the integrator started on it (kicked by 1e-6) against
     the derived growth e^{Re lambda t} of its rightmost root."""
+    from rayleigh_walker.numerics import pathmemory as PMN
+
     from . import ledger_pathmemory as L
     tr = L.runs()["transient"]
-    lam_F = L.runs()["params"].lambda_F
+    lam_F = PMN.PathMemoryParameters.default().lambda_F
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     title = "no unstable orbit at this memory"
     if tr is not None:

@@ -20,7 +20,7 @@ from rayleigh_walker.numerics import pathmemory as PM
 from rayleigh_walker.theory import paper
 
 from .claims import Outcome, claim
-from .verdicts import Check, Tolerance, against, exact, numeric
+from .verdicts import Check, against, exact
 
 A = paper.PREFACTOR_A
 M_EXP = float(paper.MEMORY.value)                      # the experiments' memory, M = 7
@@ -45,28 +45,26 @@ def _compute(_=None) -> dict:
         t_end = min(8 * T, math.log(1e3) / max(o.rightmost.real, 1e-3 / T))
         traj = PM.integrate(p, PM.on_orbit(o, 1e-6), t_end, step=PM.default_step(p, T))
         tr = {"orbit": o, "t": traj.t, "r": traj.r, "measured": PM.measured_rate(traj, o), "step": traj.step}
-    return {"path": path, "map": mp, "transient": tr, "orbits": orbs, "params": p}
+    return {"path": path, "map": mp, "transient": tr}
 
 
-_AHEAD: list = []
+_AHEAD = parallel.Ahead()
 
 
 def start_ahead() -> None:
-    """Start `_compute` beside this process (numerics.parallel.ahead); `runs()` collects it."""
-    if not _AHEAD and runs.cache_info().currsize == 0:
-        _AHEAD.append(parallel.ahead(_compute, None))
+    """Start `_compute` beside this process (numerics.parallel.Ahead); `runs()` collects it."""
+    if runs.cache_info().currsize == 0:
+        _AHEAD.start(_compute, None)
 
 
 def cancel_ahead() -> None:
-    while _AHEAD:
-        _AHEAD.pop().cancel()
+    _AHEAD.cancel()
 
 
 @lru_cache(maxsize=None)
 def runs() -> dict:
-    if _AHEAD:
-        return _AHEAD.pop().result()[0]
-    return _compute()
+    got = _AHEAD.collect()
+    return got[0] if got else _compute()
 
 
 def _at(path, Me):
@@ -85,17 +83,8 @@ def _crossing(xs, ys, level):
 
 def _free_speed_check() -> float:
     """The closed-form free speed against brentq on the straight-walking balance by scipy quad (rel.)."""
-    from scipy.integrate import quad
-    from scipy.optimize import brentq
-    from scipy.special import j1
     p = PM.PathMemoryParameters.paper_drop(M_EXP)
-    C = p.m * p.g * p.A * p.k_F / p.T_F
-
-    def bal(V):
-        f = quad(lambda s: j1(p.k_F * V * s) * math.exp(-s / p.T_M), 0, 60 * p.T_M, limit=400, epsabs=0,
-                 epsrel=1e-13)[0]
-        return C * f - p.D * V
-    V = brentq(bal, 1e-6 * p.free_speed, 3 * p.free_speed, xtol=1e-16, rtol=1e-14)
+    V = PM.quad_free_speed(p)
     return abs(V - p.free_speed) / V
 
 
@@ -228,10 +217,10 @@ def _low_memory_regime():
               f"path: {rows}. At the 5% limit (Me = {me5}) S_M/R = {ratio5:.4f}; per Me (radius, rate, tone): "
               + "; ".join(f"{Me:g}: " + "/".join(f"{x:.2g}" for x in dv) for Me, dv in devs.items()))
     numbers = {f"Me_{name}_{int(band * 100)}pct": v for (name, band), v in lim.items() if v is not None}
-    numbers |= {"S_M_over_R_at_5pct": ratio5 if ratio5 is not None else float("nan"), "S_M_over_R_M7":
-                q7.memory_over_radius, "rate_deviation_M7": devs[M_EXP][1], "radius_deviation_M7": devs[M_EXP][0],
-                "tone_deviation_M7": devs[M_EXP][2]}
-    numbers = {k: v for k, v in numbers.items() if v == v}
+    numbers |= {"S_M_over_R_M7": q7.memory_over_radius, "rate_deviation_M7": devs[M_EXP][1],
+                "radius_deviation_M7": devs[M_EXP][0], "tone_deviation_M7": devs[M_EXP][2]}
+    if ratio5 is not None:
+        numbers["S_M_over_R_at_5pct"] = ratio5
     checks = (Check("orbit balances at every computed orbit, integrated by scipy quad period by period (max rel.)",
                     max(q.residual_quad for q in path), 1e-9),)
     return Outcome(me5, parts, detail, checks, numbers=numbers,

@@ -81,15 +81,16 @@ def _roots_1d(f, lo, hi, n=GRID):
     return out
 
 
-def _polish(fr, ft, R0, V0, dps):
+def _polish(both, R0, V0, dps):
+    """(R, V) polished by mpmath.findroot on both balances, both(r, v) -> (radial, tangential); None if it fails."""
     with mpmath.workdps(dps):
         try:
-            Rm, Vm = mpmath.findroot(lambda r, v: (fr(r, v), ft(r, v)), (mpmath.mpf(R0), mpmath.mpf(V0)))
+            Rm, Vm = mpmath.findroot(both, (mpmath.mpf(R0), mpmath.mpf(V0)))
         except (ZeroDivisionError, ValueError):
             return None
         if not (Rm > 0 and Vm > 0):
             return None
-        res = max(abs(fr(Rm, Vm)), abs(ft(Rm, Vm)))
+        res = max(abs(e) for e in both(Rm, Vm))
         scale = max(1, abs(Vm) ** 2 / abs(Rm))
         if res > mpmath.mpf(10) ** (-dps // 2) * scale:
             return None
@@ -100,8 +101,7 @@ def _numeric(cm, sense, p, dps):
     f_np, f_mp = cm.balances(sense, "numpy"), cm.balances(sense, "mpmath")
     with mpmath.workdps(dps):
         pm = [mpmath.mpf(v) for v in p]
-    fr = lambda r, v: f_mp(r, v, *pm)[0]
-    ft = lambda r, v: f_mp(r, v, *pm)[1]
+    both = lambda r, v: tuple(f_mp(r, v, *pm))         # (radial, tangential) from one call
     r_box = tuple(cm.search.get("radius", DEFAULT_BOX))
     v_box = tuple(cm.search.get("speed", DEFAULT_BOX))
     cands = []
@@ -123,7 +123,7 @@ def _numeric(cm, sense, p, dps):
             prev = [(r, t, V0) for r, t in zip(rs, tans)]
     out = []
     for R0, V0 in cands:
-        pol = _polish(fr, ft, R0, V0, dps)
+        pol = _polish(both, R0, V0, dps)
         if pol is None:
             continue
         Rm, Vm = pol

@@ -33,11 +33,12 @@ principle (numerics.argument), located by bisecting the box and polished by Newt
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
+from rayleigh_walker.numerics.parallel import DEFAULT
 from rayleigh_walker.theory import generated as G
 from rayleigh_walker.theory.validation import ParameterError, finite_real
 
@@ -215,17 +216,27 @@ def orbit_integrals(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
     return Fr.reshape(shape), I0.reshape(shape)
 
 
+def _residuals_of(R, Omega, Fr, I0, p: PathMemoryParameters):
+    """(radial, tangential) residuals from the memory integrals F_r and I_0 at (R, Omega)."""
+    R, Omega = np.asarray(R, float), np.asarray(Omega, float)
+    radial = (p.m * R * Omega**2 + Fr - p.kappa * R) / (p.kappa * R)
+    tangential = (R * Omega) ** 2 * p.D * p.T_F / (p.m * p.g * p.A) - 1 + I0
+    return radial, tangential
+
+
+def residuals(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
+    """(radial, tangential) residuals at (R, Omega), from one evaluation of the memory integrals."""
+    return _residuals_of(R, Omega, *orbit_integrals(R, Omega, p, tail), p)
+
+
 def tangential_residual(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
     """(R Omega)^2 D T_F/(m g A) - 1 + I_0: zero on an orbit (the derived J_0 form, normalised)."""
-    _, I0 = orbit_integrals(R, Omega, p, tail)
-    return (np.asarray(R) * np.asarray(Omega)) ** 2 * p.D * p.T_F / (p.m * p.g * p.A) - 1 + I0
+    return residuals(R, Omega, p, tail)[1]
 
 
 def radial_residual(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
     """(m R Omega^2 + F_r - kappa R)/(kappa R): zero on an orbit."""
-    Fr, _ = orbit_integrals(R, Omega, p, tail)
-    R = np.asarray(R, float)
-    return (p.m * R * np.asarray(Omega) ** 2 + Fr - p.kappa * R) / (p.kappa * R)
+    return residuals(R, Omega, p, tail)[0]
 
 
 def well_stiffness(R, Omega, p: PathMemoryParameters):
@@ -278,12 +289,26 @@ def _u_roots(R: float, p: PathMemoryParameters, n: int = 120):
     return list((u[i] + t * (u[i + 1] - u[i])) / kT)
 
 
+def max_radius_of(p: PathMemoryParameters, max_radius: float | None = None) -> float:
+    """The largest orbit radius sought [m]: max_radius, checked, or 3 lambda_F."""
+    return 3 * p.lambda_F if max_radius is None else finite_real("max-radius", max_radius, positive=True, unit="m")
+
+
+def _radius_scan(p: PathMemoryParameters, max_radius: float | None, per_wavelength: int):
+    """(r_max, the radius grid, the tangential-balance roots Omega at each radius) shared by `orbits`, `branches`."""
+    r_max = max_radius_of(p, max_radius)
+    n_R = max(40, int(math.ceil(r_max / p.lambda_F * per_wavelength)))
+    Rs = np.linspace(r_max / n_R, r_max, n_R)
+    return r_max, Rs, [_u_roots(float(R), p) for R in Rs]
+
+
 def _newton_orbit(R0: float, W0: float, p: PathMemoryParameters, tol: float = 1e-13):
     """Polish (R, Omega) on both balances by Newton's method with a finite-difference Jacobian."""
     x = np.array([R0, W0], float)
 
     def F(v):
-        return np.array([float(tangential_residual(v[0], v[1], p)), float(radial_residual(v[0], v[1], p))])
+        rad, tan = residuals(v[0], v[1], p)
+        return np.array([float(tan), float(rad)])
     f = F(x)
     for _ in range(30):
         J = np.empty((2, 2))
@@ -305,18 +330,16 @@ def orbits(p: PathMemoryParameters, max_radius: float | None = None, per_wavelen
            stability: bool = True) -> list[Orbit]:
     """Every circular orbit with radius <= max_radius (default 3 lambda_F), in ascending radius; with
     `stability`, each with its characteristic roots (see `stability`)."""
-    r_max = 3 * p.lambda_F if max_radius is None else finite_real("max-radius", max_radius, positive=True, unit="m")
-    n_R = max(40, int(math.ceil(r_max / p.lambda_F * per_wavelength)))
-    Rs = np.linspace(r_max / n_R, r_max, n_R)
-    rows = [_u_roots(float(R), p) for R in Rs]
+    r_max, Rs, rows = _radius_scan(p, max_radius, per_wavelength)
+    # the radial residual at every scanned root, once per radius
+    ks = [list(radial_residual(np.full(len(W), R), np.array(W), p, SCAN_TAIL)) if W else [] for R, W in zip(Rs, rows)]
     found = []
     # join the roots of neighbouring radii into branches (nearest frequency), and look for the radial sign change
     for i in range(len(Rs) - 1):
         a, b = rows[i], rows[i + 1]
         if not a or not b:
             continue
-        ka = list(radial_residual(np.full(len(a), Rs[i]), np.array(a), p, SCAN_TAIL))
-        kb = list(radial_residual(np.full(len(b), Rs[i + 1]), np.array(b), p, SCAN_TAIL))
+        ka, kb = ks[i], ks[i + 1]
         for ia, Wa in enumerate(a):
             jb = int(np.argmin([abs(math.log(Wb / Wa)) for Wb in b]))
             if abs(math.log(b[jb] / Wa)) > 0.5:
@@ -627,10 +650,7 @@ def branches(p: PathMemoryParameters, max_radius: float | None = None, per_wavel
     """The solutions (R, Omega) of the tangential balance on the radius grid, joined into branches, each an
     array of rows (R [m], Omega [rad/s], kappa [N/m]): kappa = m Omega^2 + F_r/R is the stiffness for which
     the circle is an orbit. Every orbit of any kappa lies on them."""
-    r_max = 3 * p.lambda_F if max_radius is None else finite_real("max-radius", max_radius, positive=True, unit="m")
-    n_R = max(40, int(math.ceil(r_max / p.lambda_F * per_wavelength)))
-    Rs = np.linspace(r_max / n_R, r_max, n_R)
-    rows = [_u_roots(float(R), p) for R in Rs]
+    _, Rs, rows = _radius_scan(p, max_radius, per_wavelength)
     open_, done = [], []
     for R, Ws in zip(Rs, rows):
         nxt = []
@@ -680,11 +700,11 @@ def _map_one(args):
 
 
 def orbit_map(memories, p: PathMemoryParameters | None = None, max_radius: float | None = None, points: int = 16,
-              progress=None, executor=None):
+              progress=None, executor=DEFAULT):
     """For each memory Me of `memories`: the branches of circular orbits of the drop p (default the stated one)
     up to max_radius, with kappa along them, and the stability at `points` radii of each branch (rows R,
-    Omega, kappa, stable, Re of the rightmost root). executor: where the memories run (numerics.parallel;
-    default None, serial; the default local pool with parallel.DEFAULT, or a Dask cluster's executor)."""
+    Omega, kappa, stable, Re of the rightmost root). executor: where the memories run (numerics.parallel:
+    DEFAULT, a local pool or what the CLI set; None, serial; or a Dask cluster's executor)."""
     from rayleigh_walker.numerics.parallel import map_tasks
     base = PathMemoryParameters.default() if p is None else p
     items = [(replace(base, Me=float(finite_real("memory", Me, positive=True))), max_radius, int(points))
@@ -763,15 +783,37 @@ def calibrated_path(memories, Gamma: float | None = None, stability: bool = True
     return out
 
 
+def quad_straight_balance(p: PathMemoryParameters, V: float) -> float:
+    """(m g A k_F/T_F) integral J_1(k_F V s) e^{-s/T_M} ds - D V [N]: the straight-walking balance with the memory
+    integral by scipy.integrate.quad (independent of the closed form; zero at the free speed)."""
+    from scipy.integrate import quad
+    from scipy.special import j1
+    C = p.m * p.g * p.A * p.k_F / p.T_F
+    f = quad(lambda s: j1(p.k_F * V * s) * math.exp(-s / p.T_M), 0, 60 * p.T_M, limit=400, epsabs=0, epsrel=1e-13)[0]
+    return C * f - p.D * V
+
+
+def quad_free_speed(p: PathMemoryParameters) -> float:
+    """The free speed [m/s] by scipy brentq on `quad_straight_balance`, bracketed by u = k_F T_M V <= sqrt(2 beta)
+    (the reference for the closed form `PathMemoryParameters.free_speed`; the drop must walk)."""
+    from scipy.optimize import brentq
+    top = 2 * math.sqrt(2 * p.beta) / (p.k_F * p.T_M)
+    return brentq(lambda V: quad_straight_balance(p, V), 1e-6 * top, top, xtol=1e-16, rtol=1e-14)
+
+
 def quad_residual(R: float, Omega: float, p: PathMemoryParameters) -> float:
     """max |balance| / scale at (R, Omega) with the memory integrals by scipy.integrate.quad period by period
     (independent of the composite rule)."""
     return max(abs(v) for v in quad_balances(R, Omega, p))
 
 
-def quad_balances(R: float, Omega: float, p: PathMemoryParameters, epsrel: float = 1e-12) -> tuple:
+def quad_balances(R: float, Omega: float, p: PathMemoryParameters, epsrel: float = 1e-12,
+                  which: str = "both") -> tuple:
     """(radial, tangential) residuals as `radial_residual`, `tangential_residual`, with the memory integrals by
-    scipy.integrate.quad period by period (the plain reference of benchmarks/bench_pathmemory.py)."""
+    scipy.integrate.quad period by period (the plain reference of benchmarks/bench_pathmemory.py). which:
+    "radial" or "tangential" integrates only the one that balance needs (the other is returned as nan)."""
+    if which not in ("both", "radial", "tangential"):
+        raise ValueError(f"which={which!r}: allowed: 'both', 'radial', 'tangential'")
     from scipy.integrate import quad
     from scipy.special import j0, j1
     T_M, T = p.T_M, 2 * math.pi / Omega
@@ -785,9 +827,10 @@ def quad_balances(R: float, Omega: float, p: PathMemoryParameters, epsrel: float
             k += 1
             if math.exp(-k * T / T_M) < 1e-17 or k > 2000:
                 return total
-    Fr = periodwise(lambda s: C * j1(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.sin(Omega * s / 2)
-                    * math.exp(-s / T_M))
-    I0 = periodwise(lambda s: j0(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.exp(-s / T_M)) / T_M
-    rad = (p.m * R * Omega**2 + Fr - p.kappa * R) / (p.kappa * R)
-    tan = (R * Omega) ** 2 * p.D * p.T_F / (p.m * p.g * p.A) - 1 + I0
-    return rad, tan
+    nan = float("nan")
+    Fr = nan if which == "tangential" else periodwise(
+        lambda s: C * j1(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.sin(Omega * s / 2) * math.exp(-s / T_M))
+    I0 = nan if which == "radial" else periodwise(
+        lambda s: j0(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.exp(-s / T_M)) / T_M
+    rad, tan = _residuals_of(R, Omega, Fr, I0, p)
+    return float(rad), float(tan)

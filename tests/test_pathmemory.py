@@ -4,7 +4,6 @@ import json
 import math
 import subprocess
 import sys
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -35,12 +34,7 @@ def test_derivations_have_provenance_and_latex(derived):
     from rayleigh_walker.theory import latex
     for d in derived.values():
         assert d.steps, d.label
-        assert latex.fragment(d) if hasattr(latex, "fragment") else sp_latex(d)
-
-
-def sp_latex(d):
-    import sympy as sp
-    return sp.latex(d.equation)
+        assert latex.fragment(d)
 
 
 def test_rotation_root_is_kept_under_the_memory_integral():
@@ -51,32 +45,10 @@ def test_rotation_root_is_kept_under_the_memory_integral():
 
 # --- free speed and threshold -------------------------------------------------------------------------
 
-def _quad_free_speed(p):
-    """brentq on the straight-walking balance D V = (m g A k_F/T_F) integral J_1(k_F V s) e^{-s/T_M} ds, by quad."""
-    from scipy.integrate import quad
-    from scipy.optimize import brentq
-    from scipy.special import j1
-    C = p.m * p.g * p.A * p.k_F / p.T_F
-
-    def balance(V):
-        f = quad(lambda s: j1(p.k_F * V * s) * math.exp(-s / p.T_M), 0, 60 * p.T_M, limit=400, epsabs=0,
-                 epsrel=1e-13)[0]
-        return C * f - p.D * V
-    guess = math.sqrt(2 * p.beta) / (p.k_F * p.T_M)
-    return brentq(balance, 1e-6 * guess, 2 * guess, xtol=1e-16, rtol=1e-14)
-
-
 @pytest.mark.parametrize("p", [DROP(), DROP(Me=5.0), DROP(Me=40.0), PM.PathMemoryParameters.paper_drop(7.0)],
                          ids=["stated Me=20", "stated Me=5", "stated Me=40", "paper drop M=7"])
 def test_free_speed_against_quadrature_of_the_balance(p):
-    assert p.free_speed == pytest.approx(_quad_free_speed(p), rel=1e-10)
-
-
-def _straight_balance(p, V):
-    from scipy.integrate import quad
-    from scipy.special import j1
-    C = p.m * p.g * p.A * p.k_F / p.T_F
-    return C * quad(lambda s: j1(p.k_F * V * s) * math.exp(-s / p.T_M), 0, 60 * p.T_M, limit=400)[0] - p.D * V
+    assert p.free_speed == pytest.approx(PM.quad_free_speed(p), rel=1e-10)
 
 
 def test_below_the_walking_threshold_the_drop_does_not_walk():
@@ -86,10 +58,10 @@ def test_below_the_walking_threshold_the_drop_does_not_walk():
     assert below.free_speed == 0.0
     # no walking speed at all under quad: the balance is negative for every V > 0
     V = np.geomspace(1e-6, 2, 60) * p.free_speed
-    assert all(_straight_balance(below, v) < 0 for v in V)
+    assert all(PM.quad_straight_balance(below, v) < 0 for v in V)
     just = DROP(Me=1.01 * p.Me_W)
     assert 0 < just.free_speed < 0.3 * DROP().free_speed
-    assert just.free_speed == pytest.approx(_quad_free_speed(just), rel=1e-8)
+    assert just.free_speed == pytest.approx(PM.quad_free_speed(just), rel=1e-8)
 
 
 def test_calibration_gives_the_asked_speed_and_tv():
