@@ -328,3 +328,18 @@ def _merge(z: np.ndarray) -> np.ndarray:
         if all(abs(w - k) > MERGE_TOL * max(1.0, abs(w)) for k in kept):
             kept.append(complex(w))
     return np.array(kept, dtype=complex)
+
+
+def polish_roots(det, guesses, scale, dps: int = 30) -> np.ndarray:
+    """Polish float roots on an mpmath characteristic determinant det(lambda): mpmath.findroot (secant) in
+    x = lambda/scale from each guess, to a relative step of 10^(-dps/2). scale: a float or an mpf."""
+    import mpmath
+    out = []
+    with mpmath.workdps(dps):
+        s = mpmath.mpf(scale)
+        f = lambda xx: det(xx * s)
+        for g in guesses:
+            x0 = mpmath.mpc(g) / s
+            tol = (mpmath.mpf(10) ** (-dps // 2) * max(1, abs(x0))) ** 2
+            out.append(complex(mpmath.findroot(f, x0, tol=tol, verify=False) * s))
+    return np.array(out)

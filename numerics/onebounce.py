@@ -26,13 +26,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import mpmath
 import numpy as np
 from scipy.special import jn_zeros
 
-from rayleigh_walker.numerics.dde_spectrum import rightmost_roots
+from rayleigh_walker.numerics.dde_spectrum import polish_roots, rightmost_roots
 from rayleigh_walker.numerics.delay import DelayTrajectory, integrate_dde
 from rayleigh_walker.theory import generated as G
 from rayleigh_walker.theory import paper
@@ -291,20 +290,6 @@ def characteristic_determinant(params, dps: int = 30):
     return det, (Rr, W)
 
 
-def _refine(det, guesses, scale: float, dps: int = 30):
-    """Polish float roots on the mpmath characteristic determinant: secant in x = lambda/scale from each
-    guess, to a relative step of 10^(-dps/2)."""
-    out = []
-    with mpmath.workdps(dps):
-        s = mpmath.mpf(scale)
-        f = lambda xx: det(xx * s)
-        for g in guesses:
-            x0 = mpmath.mpc(g) / s
-            tol = (mpmath.mpf(10) ** (-dps // 2) * max(1, abs(x0))) ** 2
-            out.append(complex(mpmath.findroot(f, x0, tol=tol, verify=False) * s))
-    return np.array(out)
-
-
 def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
     """The walking orbit of the delay model (derived balances, mpmath) and its rightmost roots.
 
@@ -322,7 +307,7 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
         raise ParameterError(f"{p._given()}: the linearisation "
                              "about the orbit overflows double precision; allowed: less extreme parameters")
     cr = rightmost_roots(A0, A1, p.T_F, count=count, N=32)   # candidates only (from N = 64): polished below
-    roots = _refine(det, cr.roots, W)
+    roots = polish_roots(det, cr.roots, W)
     moved = np.abs(roots - cr.roots) / np.maximum(np.abs(cr.roots), W)
     gaps = np.abs(roots[:, None] - roots[None, :])
     gaps[np.diag_indices(len(roots))] = np.inf
@@ -331,7 +316,7 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
                            f"{np.max(moved):.3g}, closest pair {np.min(gaps) / W:.3g} Omega apart) at mu_0/(m Omega) "
                            f"= {p.mu_0 / (p.m * W):.3g}; known to work up to ~1e5")
     change = float(np.max(np.abs(roots - cr.roots))) / W
-    neutral = complex(_refine(det, [0.0], W)[0])
+    neutral = complex(polish_roots(det, [0.0], W)[0])
     if abs(neutral) > 1e-12 * W:
         raise RuntimeError(f"the rotation mode is not at lambda = 0: {neutral:.3g} 1/s")
     # the rotation root is polished from 0 on its own, so it is known even when more than `count` roots

@@ -136,7 +136,7 @@ def monodromy_check(cm, orbit: Orbit, values: dict, st: Stability) -> float:
 def delay_roots(cm, orbit: Orbit, values: dict, count: int = 5, dps: int = 30) -> Stability:
     """Rightmost roots of det(lambda I - A_0 - A_d e^{-lambda d}) (a delay model): pseudospectral candidates
     (numerics.dde_spectrum), each polished on the mpmath determinant; the rotation root from 0."""
-    from .dde_spectrum import rightmost_roots
+    from .dde_spectrum import polish_roots, rightmost_roots
     p = cm.point(values)
     with mpmath.workdps(dps):
         R, W = _orbit_mp(orbit)
@@ -149,12 +149,7 @@ def delay_roots(cm, orbit: Orbit, values: dict, count: int = 5, dps: int = 30) -
     cand = rightmost_roots(np.array(A0.tolist(), dtype=float), np.array(Ad.tolist(), dtype=float), float(d),
                            count=count, N=64).roots
     Wf = float(W)
-    out = []
-    with mpmath.workdps(dps):
-        for g in list(cand) + [0.0]:
-            x0 = mpmath.mpc(g) / W
-            tol = (mpmath.mpf(10) ** (-dps // 2) * max(1, abs(x0))) ** 2
-            out.append(complex(mpmath.findroot(lambda xx: det(xx * W), x0, tol=tol, verify=False) * W))
+    out = [complex(r) for r in polish_roots(det, list(cand) + [0.0], W, dps)]
     rot_value = out.pop()
     others = [r for r in out if abs(r - rot_value) > 1e-6 * Wf]
     roots = sorted(others + [rot_value], key=lambda r: (-r.real, r.imag))
