@@ -110,6 +110,12 @@ def balances(model: PlanarModel) -> tuple[Balances, ...]:
     return tuple(out)
 
 
+def balance(model: PlanarModel, sense: int) -> Balances:
+    """The balances of one sense of rotation (+1 counter-clockwise, -1 clockwise)."""
+    (b,) = [b for b in balances(model) if b.sense == sense]
+    return b
+
+
 @lru_cache(maxsize=None)
 def derive(model: PlanarModel) -> dict[str, Derived]:
     """'circular-orbit': the balances and the closed-form orbits of both senses (or the balances alone)."""

@@ -86,9 +86,9 @@ def fixed_points(model: PlanarModel):
 
 def equipartition(model: PlanarModel, sense: int = 1):
     """On the limit cycle (the stable root v of dE/dt, the closed-form orbit of `circular`): E_k and E_p."""
-    from .circular import balances
+    from .circular import balance
     (v0,) = [p["v"] for p in fixed_points(model) if p["stable"] and p["v"] != 0]
-    (b,) = [b for b in balances(model) if b.sense == sense]
+    b = balance(model, sense)
     (Rv, _, _), = b.orbit_exprs()
     x, y = model.position
     return {"E_k": v0**2 / 2, "E_p": potential(model).subs({x: Rv, y: 0})}

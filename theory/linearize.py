@@ -60,8 +60,8 @@ def jacobian(model: PlanarModel, sense: int, reduce: bool = True) -> sp.Matrix:
 def _orbit(model: PlanarModel, sense: int):
     """{R: .., Omega: ..} of the closed-form orbit of this sense where there is exactly one (at the model's
     defaults), else {} (the steps keep the symbols R, Omega, and numbers come in at evaluation)."""
-    from .circular import balances
-    (b,) = [b for b in balances(model) if b.sense == sense]
+    from .circular import balance
+    b = balance(model, sense)
     orbits = b.orbit_exprs() if b.closed_form else []
     if len(orbits) == 1:
         Rv, _, Wv = orbits[0]

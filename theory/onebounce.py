@@ -123,10 +123,10 @@ def model():
 def orbit_balances():
     """(trace, radial balance, tangential balance) of the counter-clockwise circular orbit, as forces, in
     psi = Omega T_F/2: the pipeline's balances (theory.circular) with V = R Omega, times -m."""
-    from .circular import balances
+    from .circular import balance
     tr, _ = _force_trace()
     tr = Trace(list(tr.steps))
-    (b,) = [b for b in balances(model()) if b.sense == 1]
+    b = balance(model(), 1)
     tr.premise("circular orbit r = R (cos Omega t, sin Omega t) in the delay equation: the pipeline's radial and "
                "tangential balances (theory.circular; equivariance proved by symmetry)", sp.Tuple(b.radial, b.tangential))
     proj = sp.Matrix([-S.m * b.radial, -S.m * b.tangential]).subs(S.V, R * Omega).applyfunc(sp.expand)

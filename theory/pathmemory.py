@@ -395,10 +395,10 @@ def check_half_angle(original, rewritten, points: int = 8) -> bool:
 
 @lru_cache(maxsize=None)
 def _orbit_trace():
-    from .circular import balances
+    from .circular import balance
     tr, _ = _force_trace()
     tr = Trace(list(tr.steps))
-    (b,) = [b for b in balances(model()) if b.sense == 1]
+    b = balance(model(), 1)
     tr.premise("circular orbit x = R (cos Omega t, sin Omega t): the pipeline's radial and tangential balances "
                "(theory.circular, memory model; equivariance proved by symmetry)", sp.Tuple(b.radial, b.tangential))
     integrands, loc = [], []
