@@ -459,7 +459,8 @@ def convergence_sweep(gammas, r0: float = 1.3, progress=None, upper: float = 3e-
                 rtol=rtol, atol=atol, method=method, max_extensions=max_extensions)
 
     t0 = time.perf_counter()
-    switch(q, float(g[0]), 1.0, method=method)         # build the generated callables before the workers start
+    switch(q, float(g[0]), 1.0, method=method)   # the generated code on disk (theory.codegen) before the workers
+    # start: each loads it instead of deriving it at the same time as the others on a cold cache
     rows = map_tasks(partial(_sweep_one, **opts), [float(G) for G in g], executor, progress)
     for i, row in enumerate(rows):
         for k, v in zip(keys, row[:-1]):
