@@ -17,7 +17,7 @@ import math
 
 import mpmath
 
-from rayleigh_walker.theory.expansion import combos, expand, name_roots, origin
+from rayleigh_walker.theory.expansion import combos, expand, name_roots, null_vector, origin, rotation_free_roots
 from rayleigh_walker.theory.validation import ModelError
 
 DPS = 50
@@ -69,11 +69,9 @@ def operator(cm, sense, R, W, p, N, dps=DPS):
 def roots(cm, sense, R, W, p, dps=DPS):
     """(s_f, s_+, s_-): the roots other than the rotation, in units of Omega: one real root and a pair."""
     with mpmath.workdps(dps + 20):
-        co = [mpmath.mpc(c) for c in cm.coefficients(sense)(R, W, *p)]
-        top = max(abs(c) for c in co)
-        if abs(co[-1]) > mpmath.mpf(10) ** (-dps // 2) * top:     # a numeric orbit is polished to ~dps/2 and better
-            raise RuntimeError(f"lambda = 0 is not a root: P(0) = {co[-1]}")
-        rts = [r / W for r in mpmath.polyroots(co[:-1], maxsteps=400, extraprec=4 * (dps + 20))]
+        # a numeric orbit is polished to ~dps/2 digits and better: P(0) vanishes to that
+        rts = rotation_free_roots(cm.coefficients(sense)(R, W, *p), W, dps, mpmath.mpf(10) ** (-dps // 2),
+                                  f"model {cm.name!r}")
     return name_roots(rts, dps, f"model {cm.name!r}")
 
 
@@ -83,12 +81,7 @@ def expansion(cm, sense, R, W, p, N, dps=DPS):
     with mpmath.workdps(dps):
         lams = (mpmath.mpc(0),) + roots(cm, sense, R, W, p, dps)
 
-        def v_of(l):
-            (m00, m01), (m10, m11) = M_of(l)
-            if max(abs(m01), abs(m11)) == 0:
-                raise ModelError(f"model {cm.name!r}: the mode {complex(l)} has no w part; the expansion "
-                                 "normalises w = 1")
-            return -m00 / m01 if abs(m01) >= abs(m11) else -m10 / m11
+        v_of = null_vector(M_of, f"model {cm.name!r}")
         return lams, M_of, expand(N, lams, M_of, v_of, terms, mpmath.mpc(1), mpmath.mpc(0))
 
 

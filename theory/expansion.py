@@ -119,3 +119,29 @@ def name_roots(rts, dps: int, who: str):
                          "the tone expansion names its modes f, + and -")
     return (mpmath.mpc(mpmath.re(real[0]), 0), max(cplx, key=lambda r: mpmath.im(r)),
             min(cplx, key=lambda r: mpmath.im(r)))
+
+
+def rotation_free_roots(coefficients, W, dps: int, zero_tol, who: str):
+    """The roots other than the rotation, in units of Omega = W, from the characteristic polynomial's
+    coefficients (highest first; at the working precision the caller set): checks the rotation root
+    (|P(0)| <= zero_tol times the largest coefficient), then mpmath polyroots of P(lambda)/lambda. The caller
+    names them (`name_roots`, at its own precision)."""
+    import mpmath
+    co = [mpmath.mpc(c) for c in coefficients]
+    top = max(abs(c) for c in co)
+    if abs(co[-1]) > zero_tol * top:
+        raise RuntimeError(f"{who}: lambda = 0 is not a root: P(0) = {co[-1]}")
+    return [r / W for r in mpmath.polyroots(co[:-1], maxsteps=400, extraprec=4 * (dps + 20))]
+
+
+def null_vector(M_of, who: str):
+    """v_of(l) = wb/w of the mode e^{l T}: the null vector of the 2x2 M(l) = M_of(l), from its better-conditioned
+    row; ModelError where the mode has no w part (the expansion normalises w = 1)."""
+    from .validation import ModelError
+
+    def v_of(l):
+        (m00, m01), (m10, m11) = M_of(l)
+        if max(abs(m01), abs(m11)) == 0:
+            raise ModelError(f"{who}: the mode {complex(l)} has no w part; the expansion normalises w = 1")
+        return -m00 / m01 if abs(m01) >= abs(m11) else -m10 / m11
+    return v_of

@@ -35,7 +35,8 @@ from . import paper as P
 from . import symbols as S
 from .corotating import characteristic
 from .derived import Comparison, Derived, Trace, is_zero
-from .expansion import MODE_NAMES, combos as _combos, conj_combo, expand as _expand, name_roots, origin
+from .expansion import MODE_NAMES, combos as _combos, conj_combo, expand as _expand, name_roots, null_vector, \
+    origin, rotation_free_roots
 from .planar import ModelError, PlanarModel
 from .roots import asymptotics, cardano, names, parameter_of
 
@@ -249,14 +250,10 @@ def numeric_roots(model: PlanarModel, point: tuple, sense: int = 1, dps: int = D
     with mpmath.workdps(dps + 20):
         Rm = _mp(sp.sympify(orb.get(S.R, S.R)).subs(vals), dps + 20).real
         Wm = _mp(sp.sympify(orb.get(S.Omega, S.Omega)).subs(vals), dps + 20).real
-        co = [mpmath.mpc(c) for c in lambdified_coefficients(model, sense)(Rm, Wm, *[_mp(v, dps + 20).real
-                                                                                     for v in point])]
-        top = max(abs(c) for c in co)
-        if abs(co[-1]) > mpmath.mpf(10) ** (-dps) * top:
-            raise RuntimeError(f"lambda = 0 is not a root at {point}: P(0) = {co[-1]}")
-        rts = mpmath.polyroots(co[:-1], maxsteps=400, extraprec=4 * (dps + 20))
-        rts = [r / Wm for r in rts]
-    return name_roots(rts, dps, f"model {model.name!r} at {point}")
+        co = lambdified_coefficients(model, sense)(Rm, Wm, *[_mp(v, dps + 20).real for v in point])
+        who = f"model {model.name!r} at {point}"
+        rts = rotation_free_roots(co, Wm, dps, mpmath.mpf(10) ** (-dps), who)
+    return name_roots(rts, dps, who)
 
 
 @lru_cache(maxsize=None)
@@ -272,13 +269,7 @@ def numeric_expansion(model: PlanarModel, point: tuple, N: int = 3, sense: int =
         def M_of(s):
             return [[mpmath.mpc(v) for v in row] for row in Mf(s)]
 
-        def v_of(l):
-            """wb/w of the mode e^{l T}: the null vector of M(l), from its better-conditioned row."""
-            (m00, m01), (m10, m11) = M_of(l)
-            if max(abs(m01), abs(m11)) == 0:
-                raise ModelError(f"model {model.name!r}: the mode {l} has no w part; the expansion normalises w = 1")
-            return -m00 / m01 if abs(m01) >= abs(m11) else -m10 / m11
-
+        v_of = null_vector(M_of, f"model {model.name!r}")
         terms = [(r, f, _mp(c.subs(vals), dps)) for r, f, c in _nonlinear_terms(model, N, sense, at)]
         sol = _expand(N, lams, M_of, v_of, terms, mpmath.mpc(1), mpmath.mpc(0))
         return lams, M_of, sol
