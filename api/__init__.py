@@ -13,9 +13,9 @@ from importlib import import_module
 __version__ = "0.2.0"
 
 _EXPORTS = {
-    "PlanarModel": ("rayleigh_walker.theory.planar", "PlanarModel"),
-    "ModelError": ("rayleigh_walker.theory.planar", "ModelError"),
-    "load_model": ("rayleigh_walker.theory.planar", "load_model"),
+    "PlanarModel": ("rayleigh_walker.theory.models.planar", "PlanarModel"),
+    "ModelError": ("rayleigh_walker.theory.models.planar", "ModelError"),
+    "load_model": ("rayleigh_walker.theory.models.planar", "load_model"),
     "models": ("rayleigh_walker.theory.models", None),
     "analyze": ("rayleigh_walker.derivations.analysis", "analyze"),
     "Analysis": ("rayleigh_walker.derivations.analysis", "Analysis"),

@@ -15,9 +15,9 @@ import time
 
 import numpy as np
 
-from rayleigh_walker.numerics import onebounce as N
-from rayleigh_walker.numerics.dde_spectrum import rightmost_roots
-from rayleigh_walker.theory import onebounce as ob
+from rayleigh_walker.numerics.studies import onebounce as N
+from rayleigh_walker.numerics.methods.dde_spectrum import rightmost_roots
+from rayleigh_walker.theory.paper import onebounce as ob
 
 
 def integrator():

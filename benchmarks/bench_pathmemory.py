@@ -23,7 +23,7 @@ import numpy as np
 from scipy.integrate import IntegrationWarning
 from scipy.optimize import brentq
 
-from rayleigh_walker.numerics import pathmemory as PM
+from rayleigh_walker.numerics.studies import pathmemory as PM
 
 ME = 40.0
 SCAN = 120             # frequency-grid points of the tangential scan, as numerics.pathmemory._u_roots

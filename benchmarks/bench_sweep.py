@@ -15,9 +15,9 @@ import os
 import time
 import numpy as np
 
-from rayleigh_walker.numerics import monodromy as mono
-from rayleigh_walker.numerics import parallel
-from rayleigh_walker.numerics import transients as T
+from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.methods import parallel
+from rayleigh_walker.numerics.studies import transients as T
 
 
 def floquet(gammas, executor):

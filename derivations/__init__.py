@@ -1,1 +1,7 @@
-"""The CLI, the claims ledger, the report and its figures: theory and numerics composed."""
+"""Theory and numerics composed: the CLI (`cli`), `analyze` (`analysis`), progress on stderr (`progress`),
+the claims ledger (`ledger/`), the report and its figures (`report/`), and one derivation script per
+derivation (`scripts/`, `python -m rayleigh_walker.derivations.scripts.NAME`).
+
+May import: theory/, numerics/ and this folder. `ledger/` never imports `report/`, `cli` or `scripts/`;
+`report/` never imports `cli`.
+"""

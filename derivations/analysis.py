@@ -16,12 +16,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from rayleigh_walker.numerics import circular as NC
-from rayleigh_walker.numerics import modeltones
-from rayleigh_walker.numerics import stability as ST
+from rayleigh_walker.numerics.methods import circular as NC
+from rayleigh_walker.numerics.methods import modeltones
+from rayleigh_walker.numerics.methods import stability as ST
 from rayleigh_walker.theory import compiled as C
-from rayleigh_walker.theory import latex
-from rayleigh_walker.theory.validation import ModelError
+from rayleigh_walker.theory.machinery import latex
+from rayleigh_walker.theory.machinery.validation import ModelError
 
 MAX_ORDER = 6
 
@@ -170,7 +170,7 @@ def analyze(model, order: int = 3, check: bool = True, **values) -> Analysis:
 
 
 def _planar(model):
-    from rayleigh_walker.theory.planar import PlanarModel
+    from rayleigh_walker.theory.models.planar import PlanarModel
     if not isinstance(model, PlanarModel):
         raise ModelError(f"model={model!r}: allowed: a PlanarModel")
     return model

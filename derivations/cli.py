@@ -41,7 +41,7 @@ class Parser(argparse.ArgumentParser):
 
 def _number(name, **checks):
     """argparse type: a finite number parsed with float() only, checked by finite_real(**checks)."""
-    from rayleigh_walker.theory.validation import ParameterError, parse_number
+    from rayleigh_walker.theory.machinery.validation import ParameterError, parse_number
 
     def conv(text):
         try:
@@ -200,7 +200,7 @@ others keep their defaults (nothing is recalibrated).
 
 
 def _orbit_help() -> str:
-    from rayleigh_walker.theory import paper as P
+    from rayleigh_walker.theory.paper import printed as P
     pm = ("m = 2.54e-7 kg, drag D = 1.99e-6 kg/s, wave amplitude A = 2.48e-6 m, lambda_F = 4.75 mm, T_F = 0.025 s, "
           "Me = 20, kappa = 1e-6 N/m, g = 9.81 m/s^2")
     return ORBIT_HELP.format(T_F=P.T_F, lambda_F=P.LAMBDA_F, D=P.DROP_DIAMETER.text + " um", rho=P.ASSUMED_DENSITY,
@@ -284,7 +284,7 @@ def analyze_parser(sub):
 
 def _assignments(items) -> dict:
     """--set NAME=VALUE ... -> {name: float}; numbers parsed with float() only (never sympified)."""
-    from rayleigh_walker.theory.validation import ParameterError, parse_number
+    from rayleigh_walker.theory.machinery.validation import ParameterError, parse_number
     out = {}
     for item in items:
         name, eq, text = item.partition("=")
@@ -306,7 +306,7 @@ def cmd_analyze(args) -> int:
     # a new one is compiled here (and refused, naming the term, if it is not rotation equivariant)
     cm = compiled.builtin(args.model) if args.model else compiled.from_file(args.model_file)
     cm.values(**given)                         # names and values checked before anything is evaluated
-    from .analysis import analyze
+    from rayleigh_walker.derivations.analysis import analyze
     res = analyze(cm, order=args.order, **given)
     if args.latex:
         _atomic_write("--latex", args.latex, res.latex_document())
@@ -333,7 +333,7 @@ ORDER_MAX = 6                     # harmonic-balance order: order 6 takes ~10 s,
 
 def _bounded(name, lo, hi, why=""):
     """A finite number in [lo, hi] (lo > 0 means strictly positive below too)."""
-    from rayleigh_walker.theory.validation import ParameterError, parse_number
+    from rayleigh_walker.theory.machinery.validation import ParameterError, parse_number
     allowed = f"{lo:g} <= {name} <= {hi:g}" + (f" ({why})" if why else "")
 
     def conv(text):
@@ -365,7 +365,7 @@ def _equations(name):
     from rayleigh_walker.theory import registry
     if name:
         return registry.derive(name)
-    from .equations import all_equations
+    from rayleigh_walker.derivations.report.equations import all_equations
     return all_equations()
 
 
@@ -397,8 +397,8 @@ def _atomic_write(option: str, path: str, text: str) -> None:
 
 def cmd_derive(args) -> int:
     import sympy as sp
-    from rayleigh_walker.theory import latex
-    from rayleigh_walker.theory.derived import show
+    from rayleigh_walker.theory.machinery import latex
+    from rayleigh_walker.theory.machinery.derived import show
     if args.latex:
         _check_output_file("--latex", args.latex)
     eqs = _equations(args.name)
@@ -418,8 +418,8 @@ def cmd_derive(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
-    from .report import reproduce
-    from .verdicts import CHECK_FAILED, exit_status
+    from rayleigh_walker.derivations.report.write import reproduce
+    from rayleigh_walker.derivations.ledger.verdicts import CHECK_FAILED, exit_status
     rows = reproduce(args.out, with_pdf=not args.no_pdf)
     counts = {}
     for r in rows:
@@ -433,16 +433,16 @@ def cmd_reproduce(args) -> int:
 
 
 def cmd_floquet(args) -> int:
-    from rayleigh_walker.numerics import monodromy as mono
-    from rayleigh_walker.theory.validation import ParameterError
+    from rayleigh_walker.numerics.methods import monodromy as mono
+    from rayleigh_walker.theory.machinery.validation import ParameterError
     if args.method == "monodromy":
         lo, hi = GAMMA_MONODROMY
         for g in args.gamma:
             if not lo <= g <= hi:
                 raise ParameterError(f"gamma={g:g}: allowed with --method monodromy: {lo:g} <= gamma <= {hi:g} "
                                      "(the cost grows like gamma); --method exact takes any gamma > 0")
-    from rayleigh_walker.numerics.parallel import DEFAULT
-    from .progress import counter
+    from rayleigh_walker.numerics.methods.parallel import DEFAULT
+    from rayleigh_walker.derivations.progress import counter
     with counter("floquet", len(args.gamma) if len(args.gamma) > 1 else 0, "Gamma") as tick:
         # exact roots take microseconds: no processes for them
         sw = mono.sweep(args.gamma, args.method, progress=tick,
@@ -460,7 +460,7 @@ def cmd_floquet(args) -> int:
 
 
 def _check_ode_args(args):
-    from rayleigh_walker.theory.validation import ParameterError
+    from rayleigh_walker.theory.machinery.validation import ParameterError
     if args.gamma > GAMMA_ODE_MAX:
         raise ParameterError(f"gamma={args.gamma:g}: allowed: 0 < gamma <= {GAMMA_ODE_MAX:g} (explicit solver)")
     if args.gamma * args.t_max > GAMMA_T_MAX:
@@ -469,7 +469,7 @@ def _check_ode_args(args):
 
 
 def _integrate(args, t_eval=None):
-    from rayleigh_walker.numerics import ode
+    from rayleigh_walker.numerics.methods import ode
     _check_ode_args(args)
     x, y, vx, vy = args.initial
     return ode.integrate(args.gamma, (x, vx, y, vy), args.t_max, t_eval=t_eval, rtol=args.rtol,
@@ -504,8 +504,9 @@ def cmd_transient(args) -> int:
 
 def cmd_spectrum(args) -> int:
     import numpy as np
-    from rayleigh_walker.numerics import identify, spectral
-    from rayleigh_walker.theory.validation import ParameterError
+    from rayleigh_walker.numerics.studies import identify
+    from rayleigh_walker.numerics.methods import spectral
+    from rayleigh_walker.theory.machinery.validation import ParameterError
     if not 0 <= args.t_min < args.t_max:
         raise ParameterError(f"t-min={args.t_min:g}: allowed: 0 <= t-min < t-max = {args.t_max:g}")
     if args.t_max - args.t_min > SPECTRUM_WINDOW_MAX:
@@ -532,7 +533,7 @@ def cmd_spectrum(args) -> int:
 
 
 def cmd_tones(args) -> int:
-    from rayleigh_walker.numerics.identify import predicted_tones
+    from rayleigh_walker.numerics.studies.identify import predicted_tones
     rows = predicted_tones(args.gamma, args.order)
     if args.json:
         print(json.dumps({"gamma": args.gamma, "order": args.order,
@@ -546,14 +547,14 @@ def cmd_tones(args) -> int:
 
 
 def cmd_orbit(args) -> int:
-    from rayleigh_walker.theory.validation import ParameterError
+    from rayleigh_walker.theory.machinery.validation import ParameterError
     for opt, dest, _, models in ORBIT_OPTIONS:
         if getattr(args, dest) is not None and args.model not in models:
             raise ParameterError(f"{opt}={getattr(args, dest):g}: not a parameter of --model {args.model}; allowed "
                                  f"with --model {' or '.join(models)}")
     if args.model == "path-memory":
         return _orbit_path_memory(args)
-    from rayleigh_walker.numerics import onebounce as N
+    from rayleigh_walker.numerics.studies import onebounce as N
     names = {opt[2:].replace("-", "_"): field for field, opt, _ in N.FIELDS}       # argparse dest -> field
     base = N.WalkerParameters.paper().as_dict()
     given = {names[k]: getattr(args, k) for k in names if getattr(args, k) is not None}
@@ -575,7 +576,7 @@ def cmd_orbit(args) -> int:
 
 
 def _orbit_path_memory(args) -> int:
-    from rayleigh_walker.numerics import pathmemory as PM
+    from rayleigh_walker.numerics.studies import pathmemory as PM
     names = {opt.replace("-", "_"): field for field, opt in PM.OPTION.items()}      # argparse dest -> field
     p = PM.PathMemoryParameters.default(**{names[k]: getattr(args, k) for k in names if getattr(args, k) is not None})
     found = PM.orbits(p, args.max_radius)
@@ -600,7 +601,7 @@ def _where(args):
     if workers is None and scheduler is None:
         yield
         return
-    from rayleigh_walker.numerics import parallel
+    from rayleigh_walker.numerics.methods import parallel
     with parallel.executor_for(workers, scheduler) as ex, parallel.using(ex):
         yield
 
@@ -610,11 +611,11 @@ COMMANDS = {"analyze": cmd_analyze, "orbit": cmd_orbit, "derive": cmd_derive, "r
 
 
 def main(argv=None) -> int:
-    from rayleigh_walker.theory.validation import ModelError, ParameterError
+    from rayleigh_walker.theory.machinery.validation import ModelError, ParameterError
     try:
         args = build_parser().parse_args(argv)
-        from rayleigh_walker.theory import codegen
-        from .progress import configure
+        from rayleigh_walker.theory.machinery import codegen
+        from rayleigh_walker.derivations.progress import configure
         configure(quiet=args.quiet, force=args.progress)
         if args.no_cache:
             codegen.set_enabled(False)

@@ -11,7 +11,7 @@ from scipy.integrate import solve_ivp
 
 from corotating_fd import match, rotating_spectrum
 from rayleigh_walker import PlanarModel, analyze, load_model, models
-from rayleigh_walker.theory.planar import ModelError
+from rayleigh_walker.theory.models.planar import ModelError
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 USER_FILE = EXAMPLES / "my_model.py"
@@ -72,7 +72,7 @@ def test_rotating_bath_senses_differ_and_each_orbit_survives_an_ode_run():
 
 
 def test_the_papers_model_through_analyze_has_the_exact_floquet_exponents():
-    from rayleigh_walker.numerics import monodromy as mono
+    from rayleigh_walker.numerics.methods import monodromy as mono
     res = analyze(models.get("rayleigh"), Gamma=25.5)
     ex = mono.exact(25.5)
     for o in res.orbits:
@@ -135,7 +135,7 @@ def test_planar_model_refuses_unknown_symbols_and_strings():
 
 def test_builtin_models_and_chirality():
     assert set(models.names()) >= {"rayleigh", "rotating-bath", "bessel-friction", "memory-friction", "one-bounce"}
-    from rayleigh_walker.theory import symmetry
+    from rayleigh_walker.theory.steps import symmetry
     assert not symmetry.is_chiral(models.get("rayleigh"))
     assert symmetry.is_chiral(models.get("rotating-bath"))
 

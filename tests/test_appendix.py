@@ -3,11 +3,11 @@ import pytest
 import scipy.special
 import sympy as sp
 
-from rayleigh_walker.derivations.ledger_foundation import exact_speed_brentq, wave_force_gradient_error
-from rayleigh_walker.theory import paper, propulsion
-from rayleigh_walker.theory import symbols as S
-from rayleigh_walker.theory.dimensions import is_consistent
-from rayleigh_walker.theory.validation import ParameterError
+from rayleigh_walker.derivations.ledger.foundation import exact_speed_brentq, wave_force_gradient_error
+from rayleigh_walker.theory.paper import printed as paper, propulsion
+from rayleigh_walker.theory.machinery import symbols as S
+from rayleigh_walker.theory.machinery.dimensions import is_consistent
+from rayleigh_walker.theory.machinery.validation import ParameterError
 
 
 def test_wave_force_matches_finite_difference_gradient_of_bessel_field():

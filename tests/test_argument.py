@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.special import lambertw
 
-from rayleigh_walker.numerics.argument import ArgumentPrincipleError, count_zeros
+from rayleigh_walker.numerics.methods.argument import ArgumentPrincipleError, count_zeros
 
 
 def test_polynomial_zeros_with_multiplicity():

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from rayleigh_walker.theory import codegen
+from rayleigh_walker.theory.machinery import codegen
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 from rayleigh_walker.derivations.cli import main
-from rayleigh_walker.derivations.report import compile_pdf
+from rayleigh_walker.derivations.report.write import compile_pdf
 
 from conftest import needs_pdflatex
 
@@ -122,7 +122,7 @@ def test_reproduce_writes_full_report(report_dir, report_json):
     # each integrated transient of the delay model ends on its derived orbit
     for tr in mem["transients"]:
         assert tr["one-bounce"]["final_radius"] == pytest.approx(tr["one-bounce"]["predicted_radius"], rel=1e-6)
-    from rayleigh_walker.derivations.report import pdflatex_available
+    from rayleigh_walker.derivations.report.write import pdflatex_available
     if pdflatex_available():
         assert (out / "equations.pdf").exists()
     assert [p for p in os.listdir(out.parent) if p.startswith(".rw")] == []

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from rayleigh_walker.derivations.cli import main
-from rayleigh_walker.theory import paper
+from rayleigh_walker.theory.paper import printed as paper
 
 KEYS = {"radius", "orbital_frequency", "speed", "stable", "rightmost_root"}
 # a walker of round numbers (not the paper's calibration): gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 > 0

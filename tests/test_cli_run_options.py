@@ -5,7 +5,10 @@ import sys
 
 import pytest
 
-from rayleigh_walker.derivations import claims, cli, report
+from rayleigh_walker.derivations import ledger
+from rayleigh_walker.derivations.ledger import claims
+from rayleigh_walker.derivations import cli
+from rayleigh_walker.derivations.report import write as report
 
 GAMMAS = ["0.5", "2", "7", "25.5"]
 
@@ -48,7 +51,7 @@ def test_every_command_documents_the_run_options():
 
 
 def test_reproduce_shows_its_stages_with_progress(tmp_path, monkeypatch, capsys):
-    everything = claims.load()
+    everything = ledger.load()
     monkeypatch.setattr(claims, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
     monkeypatch.setattr(report, "FIGURES", {})
     monkeypatch.setattr(report, "MEMORY_JOBS", [])

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from rayleigh_walker.derivations.cli import main
-from rayleigh_walker.theory import roots
-from rayleigh_walker.theory import symbols as S
+from rayleigh_walker.theory.steps import roots
+from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.models import get as get_model
 
 PM = get_model("rayleigh")           # the paper's model through the generic pipeline
@@ -103,8 +103,8 @@ def test_csv_to_a_folder_is_refused(tmp_path, capsys):
 def test_exact_exponents_and_tones_keep_their_digits_at_extreme_gamma(g):
     """The Cardano forms cancel ~2 |log10 Gamma| digits; mpmath precision is sized to Gamma, so the
     slow pair decays at 1/(2 Gamma) (large) or Gamma/2 (small), the leading terms of the series."""
-    from rayleigh_walker.numerics import identify
-    from rayleigh_walker.numerics.monodromy import exact
+    from rayleigh_walker.numerics.studies import identify
+    from rayleigh_walker.numerics.methods.monodromy import exact
     asy = roots.asymptotics(PM)["large" if g > 1 else "small"]["slow+"]
     import sympy as sp
     lead = float(sp.re(sp.N(asy.subs(S.Gamma, sp.Float(g, 60)), 40)))

@@ -7,9 +7,9 @@ import sys
 import numpy as np
 import pytest
 
-from rayleigh_walker.numerics import monodromy as mono
-from rayleigh_walker.numerics import parallel
-from rayleigh_walker.numerics import transients as T
+from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.methods import parallel
+from rayleigh_walker.numerics.studies import transients as T
 from test_parallel import GAMMAS, _die_once, _same_sweep
 
 if os.environ.get("CI"):

@@ -5,9 +5,8 @@ import numpy as np
 import pytest
 from numpy.polynomial import Polynomial
 
-from rayleigh_walker.numerics.delay import (DelayIntegrationError, DelayTrajectory,
-                                            integrate_dde, linear_history)
-from rayleigh_walker.theory.validation import ParameterError
+from rayleigh_walker.numerics.methods.delay import DelayIntegrationError, DelayTrajectory, integrate_dde, linear_history
+from rayleigh_walker.theory.machinery.validation import ParameterError
 
 
 # --- x' = -x(t - 1), x = 1 for t <= 0: exact piecewise polynomial ------------------------------
@@ -249,7 +248,7 @@ def test_dense_lookup_equals_the_public_interpolant(method):
     """The monomial rewrite of scipy's interpolants (numerics.delay._dense_lookup) against OdeSolution(t)."""
     from scipy.integrate import solve_ivp
 
-    from rayleigh_walker.numerics.delay import _dense_lookup, _monomial_form
+    from rayleigh_walker.numerics.methods.delay import _dense_lookup, _monomial_form
     sol = solve_ivp(lambda t, y: [y[1], -y[0] - 0.3 * y[1] ** 3], (0, 7), [1.0, 0.0], method=method,
                     dense_output=True, rtol=1e-8).sol
     assert _monomial_form(sol.interpolants) is not None       # the fast path is the one tested

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from rayleigh_walker.derivations.ledger_foundation import attractor_radius, circle_drift, energy_balance_error
-from rayleigh_walker.theory import circular, energy
+from rayleigh_walker.derivations.ledger.foundation import attractor_radius, circle_drift, energy_balance_error
+from rayleigh_walker.theory.steps import circular, energy
 from rayleigh_walker.theory.models import get as get_model
 
 PM = get_model("rayleigh")           # the paper's model through the generic pipeline

@@ -4,10 +4,10 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 
-from rayleigh_walker.derivations.ledger_stability import jacobian_error, linear_vs_nonlinear, numeric_gamma_m
-from rayleigh_walker.numerics import monodromy as mono
-from rayleigh_walker.theory import hill, linearize, roots
-from rayleigh_walker.theory import symbols as S
+from rayleigh_walker.derivations.ledger.stability import jacobian_error, linear_vs_nonlinear, numeric_gamma_m
+from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.theory.steps import hill, linearize, roots
+from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.models import get as get_model
 
 PM = get_model("rayleigh")           # the paper's model through the generic pipeline
@@ -30,7 +30,7 @@ def test_linearised_equations_match_paper_and_nonlinear_flow():
 def test_jacobian_rows_equal_the_eps_series_coefficient():
     """The rows come from the Jacobian along the circle; sympy's series of Eq. (3) with x = cos t + eps x_1,
     y = sin t + eps y_1 must give the same eps^1 term."""
-    from rayleigh_walker.theory.model import derive as derive_model, x, y
+    from rayleigh_walker.theory.paper.dimensionless import derive as derive_model, x, y
     eq3 = derive_model()["rayleigh-dimensionless"].equation
     tau = S.tau
     sub = {x(tau): sp.cos(tau) + S.eps * S.x1(tau), y(tau): sp.sin(tau) + S.eps * S.y1(tau)}
@@ -53,7 +53,7 @@ def test_harmonic_balance_closes_in_every_block_and_gives_the_corotating_polynom
             b = sp.expand(sp.powsimp(sp.expand(e.subs(ans).doit().rewrite(sp.exp) * sp.exp(-(mu + 2 * sp.I * shift)
                                                                                            * tau)), combine="exp"))
             assert not sp.simplify(b).has(tau), (k, b)
-    from rayleigh_walker.theory import corotating
+    from rayleigh_walker.theory.steps import corotating
     d = hill.derive(PM)["characteristic-polynomial"]
     corot = sp.Poly(corotating.characteristic(PM), S.lam).monic().as_expr()
     assert sp.expand(d.equation.lhs - corot) == 0

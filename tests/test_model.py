@@ -2,10 +2,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from rayleigh_walker.derivations.ledger_foundation import reduction_error
-from rayleigh_walker.theory import model, paper
-from rayleigh_walker.theory import symbols as S
-from rayleigh_walker.theory.validation import ParameterError
+from rayleigh_walker.derivations.ledger.foundation import reduction_error
+from rayleigh_walker.theory.paper import dimensionless as model, printed as paper
+from rayleigh_walker.theory.machinery import symbols as S
+from rayleigh_walker.theory.machinery.validation import ParameterError
 
 
 def test_reduction_produces_gamma_from_the_friction_coefficient():
@@ -23,7 +23,7 @@ def test_dimensionless_equation_matches_printed_eq3():
 
 
 def test_dimensional_equation_is_dimensionally_consistent_and_the_check_can_fail():
-    from rayleigh_walker.theory.dimensions import is_consistent
+    from rayleigh_walker.theory.machinery.dimensions import is_consistent
     prem = model.dimensional_premise()
     ok, why = is_consistent(prem, model.DIMS)
     assert ok and "length" in why

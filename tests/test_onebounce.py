@@ -25,13 +25,13 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from corotating_fd import central_jacobian, match, rotating_field, rotating_spectrum_without_delay
-from rayleigh_walker.numerics import onebounce as nob
-from rayleigh_walker.numerics.delay import integrate_dde
-from rayleigh_walker.numerics.transients import convergence_fit
-from rayleigh_walker.theory import onebounce as ob
-from rayleigh_walker.theory import paper
-from rayleigh_walker.theory import symbols as S
-from rayleigh_walker.theory.validation import ParameterError
+from rayleigh_walker.numerics.studies import onebounce as nob
+from rayleigh_walker.numerics.methods.delay import integrate_dde
+from rayleigh_walker.numerics.studies.transients import convergence_fit
+from rayleigh_walker.theory.paper import onebounce as ob
+from rayleigh_walker.theory.paper import printed as paper
+from rayleigh_walker.theory.machinery import symbols as S
+from rayleigh_walker.theory.machinery.validation import ParameterError
 
 WP = nob.WalkerParameters
 J11 = float(scipy.special.jn_zeros(1, 1)[0])
@@ -145,7 +145,7 @@ def test_derive_free_speed_and_rayleigh_rotating_frame_agree():
     assert "free-speed-exact" in free.premises
     # the pipeline's co-rotating step, which this model's linearisation uses, gives the paper's Floquet
     # polynomial for the paper's model (harmonic balance of Eq. (5), theory.hill)
-    from rayleigh_walker.theory import corotating, hill
+    from rayleigh_walker.theory.steps import corotating, hill
     from rayleigh_walker.theory.models import get
     paper_model = get("rayleigh")
     hb = hill.derive(paper_model)["characteristic-polynomial"].equation.lhs
@@ -164,7 +164,7 @@ def test_derive_free_speed_and_rayleigh_rotating_frame_agree():
 
 @pytest.mark.parametrize("Gamma", [0.1, 1.06, 25.5])
 def test_rayleigh_rotating_frame_polynomial_matches_finite_difference_jacobian(Gamma):
-    from rayleigh_walker.theory import corotating
+    from rayleigh_walker.theory.steps import corotating
     from rayleigh_walker.theory.models import get
     poly = sp.Poly(corotating.characteristic(get("rayleigh")).subs(S.Gamma, Gamma), S.lam)
     roots = np.roots([complex(c) for c in poly.all_coeffs()])

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rayleigh_walker.numerics import monodromy as mono
-from rayleigh_walker.numerics import parallel
+from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.methods import parallel
 
 ROOT = Path(__file__).resolve().parents[1]
 GAMMAS = [0.3, 1.0, 2.5, 7.0, 25.5, 200.0]     # at 200 a threaded BLAS would round differently (measured)

@@ -8,8 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from rayleigh_walker.numerics import pathmemory as PM
-from rayleigh_walker.numerics.argument import count_zeros
+from rayleigh_walker.numerics.studies import pathmemory as PM
+from rayleigh_walker.numerics.methods.argument import count_zeros
 
 DROP = PM.PathMemoryParameters.default            # the stated drop of theory/models/path_memory.py
 
@@ -18,7 +18,7 @@ DROP = PM.PathMemoryParameters.default            # the stated drop of theory/mo
 
 @pytest.fixture(scope="module")
 def derived():
-    from rayleigh_walker.theory import pathmemory as tpm
+    from rayleigh_walker.theory.paper import pathmemory as tpm
     return tpm.derive()
 
 
@@ -31,15 +31,15 @@ def test_derivation_agrees_with_its_comparison(derived, label):
 
 
 def test_derivations_have_provenance_and_latex(derived):
-    from rayleigh_walker.theory import latex
+    from rayleigh_walker.theory.machinery import latex
     for d in derived.values():
         assert d.steps, d.label
         assert latex.fragment(d)
 
 
 def test_rotation_root_is_kept_under_the_memory_integral():
-    from rayleigh_walker.theory import corotating
-    from rayleigh_walker.theory import pathmemory as tpm
+    from rayleigh_walker.theory.steps import corotating
+    from rayleigh_walker.theory.paper import pathmemory as tpm
     assert corotating.rotation_is_null(tpm.model(), 1)
 
 
@@ -66,7 +66,7 @@ def test_below_the_walking_threshold_the_drop_does_not_walk():
 
 def test_calibration_gives_the_asked_speed_and_tv():
     p = PM.PathMemoryParameters.paper_drop(7.0)
-    from rayleigh_walker.theory import paper
+    from rayleigh_walker.theory.paper import printed as paper
     assert p.free_speed == pytest.approx(paper.DROP_SPEED.si, rel=1e-12)
     red = p.reduction()
     assert p.m / red["gamma_0"] == pytest.approx(paper.T_V.si, rel=1e-12)
@@ -174,7 +174,7 @@ def test_integrator_tail_bound_is_small():
 
 
 def test_bad_parameters_name_themselves():
-    from rayleigh_walker.theory.validation import ParameterError
+    from rayleigh_walker.theory.machinery.validation import ParameterError
     with pytest.raises(ParameterError, match="memory"):
         DROP(Me=-1.0)
     with pytest.raises(ParameterError, match="max-radius"):
@@ -220,7 +220,7 @@ def test_cli_bad_input_exits_2(args, name):
 def test_sigma_taylor_equals_sympy_series():
     """The polynomial-algebra Taylor expansion of the co-rotating kernels against sympy.series."""
     import sympy as sp
-    from rayleigh_walker.theory import pathmemory as tpm
+    from rayleigh_walker.theory.paper import pathmemory as tpm
     _, _, B0, Md = tpm.corotating_kernels()
     for e in (B0[0, 0], Md[1, 0], Md[0, 1]):
         ref = sp.expand(sp.series(e, tpm.sigma, 0, 4).removeO())

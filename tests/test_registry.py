@@ -1,4 +1,4 @@
-from rayleigh_walker.derivations.equations import all_equations
+from rayleigh_walker.derivations.report.equations import all_equations
 from rayleigh_walker.theory import registry
 
 

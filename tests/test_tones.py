@@ -8,12 +8,13 @@ import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
 
-from rayleigh_walker.theory import paper, reduced, roots, tones
-from rayleigh_walker.theory import symbols as S
+from rayleigh_walker.theory.paper import printed as paper, reduced
+from rayleigh_walker.theory.steps import roots, tones
+from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.models import get as get_model
 
 PM = get_model("rayleigh")           # the paper's model through the generic pipeline
-from rayleigh_walker.theory.derived import STEP_KINDS
+from rayleigh_walker.theory.machinery.derived import STEP_KINDS
 
 SQ2 = math.sqrt(2)
 UNIT = {(1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1)}
@@ -36,7 +37,7 @@ def test_rotating_frame_equation_is_eq3_seen_from_the_rotating_frame():
     """Independent of the derivation: pick numbers for w, w', w'' (wb their conjugates) and a time t, build
     z = e^{it}(1 + w) and its derivatives by hand, evaluate Eq. (3) with its generated right-hand side, and
     compare (residual_x + i residual_y) e^{-it} with the derived rotating-frame row."""
-    from rayleigh_walker.numerics.ode import paper_rhs
+    from rayleigh_walker.numerics.methods.ode import paper_rhs
     d = tones.derive(PM)["rotating-frame"]
     assert not d.equation.rhs.has(sp.Symbol("tau", real=True))
     _, (res_w, _) = tones.rotating_frame(PM)
@@ -157,7 +158,7 @@ def test_paper_higher_tones_differ_from_the_derived_family_at_gamma_25_5():
     near = pc["nearest"]
     assert near[0]["combination"] == (0, 0, 2, 0) and near[1]["combination"] == (0, 0, 3, 0)
     # independent twin: omega from the numerical monodromy (Im mu_slow+ = omega - 1, wrapped into (-1, 1])
-    from rayleigh_walker.numerics.monodromy import monodromy
+    from rayleigh_walker.numerics.methods.monodromy import monodromy
     omega = 1 + monodromy(G).exponents["slow+"].imag
     for n in (2, 3):
         assert pc["families"][n] == pytest.approx(1 + n * omega, rel=1e-10)

@@ -3,10 +3,11 @@ import math
 import numpy as np
 import pytest
 
-from rayleigh_walker.numerics import transients as T
-from rayleigh_walker.theory import paper, roots
+from rayleigh_walker.numerics.studies import transients as T
+from rayleigh_walker.theory.paper import printed as paper
+from rayleigh_walker.theory.steps import roots
 from rayleigh_walker.theory.models import get as get_model
-from rayleigh_walker.theory.validation import ParameterError
+from rayleigh_walker.theory.machinery.validation import ParameterError
 
 PM = get_model("rayleigh")                        # the paper's model through the generic pipeline
 _RATE = roots.convergence_rate(PM)                 # derived closed form (Vieta), not typed here
@@ -67,7 +68,7 @@ def test_energy_path_ends_at_fixed_point_E_1_v2_1(Gamma):
     assert abs(ep.E[-1] - 1) < 1e-3 and abs(ep.v2[-1] - 1) < 1e-3
     # independent reference: E(t) - E(0) is the time integral of the derived balance Gamma v^2 (1 - v^2)
     from scipy.integrate import cumulative_simpson
-    from rayleigh_walker.theory import energy
+    from rayleigh_walker.theory.steps import energy
     balance = energy.lambdified_balance(PM)
     t = np.linspace(0.0, ep.t[-1], 400001)
     s = ep.trajectory.sol(t)

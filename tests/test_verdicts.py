@@ -8,10 +8,10 @@ import math
 
 import pytest
 
-from rayleigh_walker.derivations import claims, verdicts
-from rayleigh_walker.derivations.verdicts import (CHECK_FAILED, NOT_REPRODUCED, PARTLY, REPRODUCED, Check, Part,
-                                                  Tolerance, against, exact, numeric, verdict)
-from rayleigh_walker.theory import paper
+from rayleigh_walker.derivations import ledger
+from rayleigh_walker.derivations.ledger import claims, verdicts
+from rayleigh_walker.derivations.ledger.verdicts import CHECK_FAILED, NOT_REPRODUCED, PARTLY, REPRODUCED, Check, Part, Tolerance, against, exact, numeric, verdict
+from rayleigh_walker.theory.paper import printed as paper
 
 #: the verdict of every claim of the ledger
 EXPECTED = {
@@ -112,7 +112,7 @@ def test_printed_values_are_defined_once():
 # --- every claim, pinned ------------------------------------------------------------------------
 
 def test_every_claim_is_pinned():
-    assert set(claims.load()) == set(EXPECTED)
+    assert set(ledger.load()) == set(EXPECTED)
 
 
 @pytest.fixture(scope="module")
@@ -169,8 +169,10 @@ def test_partly_reproduced_claims_list_their_parts(by_id):
 def test_forced_check_failure_gives_check_failed_and_exit_1(tmp_path, monkeypatch, capsys):
     """A real claim whose independent check fails: the report is written, the verdict is 'check failed' and
     `reproduce` exits 1."""
-    from rayleigh_walker.derivations import cli, ledger_foundation, report
-    everything = claims.load()
+    from rayleigh_walker.derivations import cli
+    from rayleigh_walker.derivations.ledger import foundation as ledger_foundation
+    from rayleigh_walker.derivations.report import write as report
+    everything = ledger.load()
     monkeypatch.setattr(claims, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
     monkeypatch.setattr(ledger_foundation, "reduction_error", lambda: math.inf)
     monkeypatch.setattr(report, "FIGURES", {})

@@ -21,16 +21,16 @@ from __future__ import annotations
 import math
 import numbers
 
-from .codegen import generate
-from .validation import ModelError, ParameterError
+from rayleigh_walker.theory.machinery.codegen import generate
+from rayleigh_walker.theory.machinery.validation import ModelError, ParameterError
 
 SENSES = (1, -1)
 
 
 def derivations(model):
     """(the Derived results of the symbolic steps for this model, notes on the steps left out)."""
-    from . import circular, corotating, energy, linearize, symmetry
-    from .derived import Derived
+    from rayleigh_walker.theory.steps import circular, corotating, energy, linearize, symmetry
+    from rayleigh_walker.theory.machinery.derived import Derived
     notes = []
     out = [symmetry.equivariance(model), symmetry.chirality(model)]
     out += list(circular.derive(model).values())
@@ -59,9 +59,9 @@ def _spec(model):
     """The recipe of `compiled`: generated functions and the payload describing them (needs SymPy)."""
     import sympy as sp
 
-    from . import circular, corotating, linearize, symmetry, tones
-    from . import symbols as S
-    from .symmetry import equivariance
+    from rayleigh_walker.theory.steps import circular, corotating, linearize, symmetry, tones
+    from rayleigh_walker.theory.machinery import symbols as S
+    from rayleigh_walker.theory.steps.symmetry import equivariance
     if model.has_memory:
         raise ModelError(f"model {model.name!r} has a memory term: analyze covers ODE and delay models; its orbits and "
                          f"stability: rayleigh-walker orbit --model {model.name} (numerics.pathmemory), its "
@@ -128,12 +128,12 @@ def compiled(key: str, load) -> "CompiledModel":
 
 def builtin(name: str) -> "CompiledModel":
     """A built-in model (theory/models), compiled."""
-    from .models import BUILTIN
+    from rayleigh_walker.theory.models import BUILTIN
     if name not in BUILTIN:
         raise ModelError(f"model {name!r}: not a built-in model; allowed: {', '.join(BUILTIN)}")
 
     def load():
-        from .models import get
+        from rayleigh_walker.theory.models import get
         return get(name)
     return compiled(f"builtin/{name}", load)
 
@@ -148,7 +148,7 @@ def from_file(path) -> "CompiledModel":
         digest = hashlib.sha256(fh.read()).hexdigest()
 
     def load():
-        from .planar import load_model
+        from rayleigh_walker.theory.models.planar import load_model
         return load_model(path)
     return compiled(f"file/{digest}", load)
 
@@ -156,7 +156,7 @@ def from_file(path) -> "CompiledModel":
 def of_model(model) -> "CompiledModel":
     """A PlanarModel given as an object (from Python), compiled for this process only (not cached: an object
     has no stable key)."""
-    from .codegen import _build_and_store, enabled, set_enabled
+    from rayleigh_walker.theory.machinery.codegen import _build_and_store, enabled, set_enabled
     was = enabled()
     set_enabled(False)
     try:

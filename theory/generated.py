@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from .codegen import generate
+from rayleigh_walker.theory.machinery.codegen import generate
 
 PAPER = "rayleigh"
 
@@ -24,14 +24,14 @@ def precision_for(g, base: int = 30) -> int:
 
 
 def _paper():
-    from .models import get
+    from rayleigh_walker.theory.models import get
     return get(PAPER)
 
 
 def paper_modes() -> tuple:
     """The paper's mode names, in the order of theory.roots.GENERIC (fast, neutral, slow+, slow-)."""
     def build():
-        from . import roots
+        from rayleigh_walker.theory.steps import roots
         return {"payload": [roots.names(_paper())[g] for g in roots.GENERIC]}
     return tuple(generate("paper/modes", build)["payload"])
 
@@ -42,8 +42,8 @@ def paper_exponents(backend: str):
         raise ValueError(f"backend={backend!r}: allowed are 'numpy' and 'mpmath'")
 
     def build():
-        from . import roots
-        from . import symbols as S
+        from rayleigh_walker.theory.steps import roots
+        from rayleigh_walker.theory.machinery import symbols as S
         ex = roots.exponents(_paper())
         modes = list(ex)
         return {"functions": [((S.Gamma,), [ex[m] for m in modes], backend, False)], "payload": modes}
@@ -69,8 +69,8 @@ def paper_x_frequencies(backend: str = "numpy"):
     def build():
         import sympy as sp
 
-        from . import symbols as S
-        from .roots import cardano, names
+        from rayleigh_walker.theory.machinery import symbols as S
+        from rayleigh_walker.theory.steps.roots import cardano, names
         nm = names(_paper())
         c = cardano(_paper())
         lams = {"real": c["real"], "rotation": sp.Integer(0), "pair+": c["pair+"], "pair-": c["pair-"]}
@@ -84,8 +84,8 @@ def paper_x_frequencies(backend: str = "numpy"):
 def paper_trace_integral():
     """Gamma -> int_0^pi tr A dt (Liouville), theory.linearize.trace_integral of the paper's model."""
     def build():
-        from . import linearize
-        from . import symbols as S
+        from rayleigh_walker.theory.steps import linearize
+        from rayleigh_walker.theory.machinery import symbols as S
         return {"functions": [((S.Gamma,), linearize.trace_integral(_paper()), "math", False)]}
     return generate("paper/trace-integral", build)["functions"][0]
 
@@ -93,8 +93,8 @@ def paper_trace_integral():
 def paper_matrix():
     """(t, Gamma) -> A(t) (numpy array (..., 4, 4)) of the paper's model on its orbit R = Omega = 1."""
     def build():
-        from . import linearize
-        from . import symbols as S
+        from rayleigh_walker.theory.steps import linearize
+        from rayleigh_walker.theory.machinery import symbols as S
         J = linearize.jacobian(_paper(), 1, reduce=False).subs({S.R: 1, S.Omega: 1})
         order = (0, 2, 1, 3)
         rows = [J[i, j] for i in (0, 1) for j in order]
@@ -120,7 +120,7 @@ def model_rhs(name: str, backend: str):
         raise ValueError(f"backend={backend!r}: allowed: 'numpy', 'math', 'mpmath'")
 
     def build():
-        from .models import get
+        from rayleigh_walker.theory.models import get
         m = get(name)
         return {"functions": [(m.state + (m.delayed or ()) + m.symbols, list(m.rhs()), mods, True)],
                 "payload": [s.name for s in m.symbols]}
@@ -134,7 +134,7 @@ def paper_tones(N: int, backend: str):
         raise ValueError(f"backend={backend!r}: allowed are 'numpy' and 'mpmath'")
 
     def build():
-        from . import tones
+        from rayleigh_walker.theory.steps import tones
         rows, roots_fn, fns, spec = tones.tone_recipe(_paper(), N, backend)
         return {"functions": spec, "payload": [{"order": r["order"], "combination": list(r["combination"]),
                                                 "origin": r["origin"], "rotation": r["rotation"]} for r in rows]}
@@ -177,9 +177,9 @@ def tone_evaluator(rows, roots_fn, fns, backend: str):
 def appendix_gamma0():
     """(Ch_0, k_F, T_F, mu_0) -> gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 (the derived appendix form, C h_0 = Ch_0)."""
     def build():
-        from . import onebounce as ob
-        from . import symbols as S
-        from .propulsion import derive
+        from rayleigh_walker.theory.paper import onebounce as ob
+        from rayleigh_walker.theory.machinery import symbols as S
+        from rayleigh_walker.theory.paper.propulsion import derive
         g0 = derive()["gamma0"].rhs.subs(S.C, ob.Ch_0 / S.h_0)
         return {"functions": [((ob.Ch_0, S.k_F, S.T_F, S.mu_0), g0, "math", False)]}
     return generate("appendix/gamma0/math", build)["functions"][0]
@@ -189,8 +189,8 @@ def appendix_free_speed():
     """((V, C, h_0, k_F, T_F, mu_0) -> mu_0 V - C h_0 k_F J_1(k_F T_F V) (mpmath), the untruncated balance;
     (C, h_0, k_F, T_F, mu_0) -> V_0 of the cubic truncation (math))."""
     def build():
-        from . import symbols as S
-        from .propulsion import derive
+        from rayleigh_walker.theory.machinery import symbols as S
+        from rayleigh_walker.theory.paper.propulsion import derive
         d = derive()
         exact = d["free-speed-exact"].rhs - d["free-speed-exact"].lhs
         v0 = d["free-speed"].rhs.subs(S.gamma_0, d["gamma0"].rhs)
@@ -206,7 +206,7 @@ def exact_free_speed(C: float, h_0: float, k_F: float, T_F: float, mu_0: float, 
     The root is the one in (0, j_{1,1}/(k_F T_F))."""
     import mpmath
 
-    from .validation import ParameterError, finite_real
+    from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
     vals = [finite_real(n, v, positive=True) for n, v in (("C", C), ("h_0", h_0), ("k_F", k_F), ("T_F", T_F),
                                                             ("mu_0", mu_0))]
     g0 = appendix_gamma0()(vals[0] * vals[1], vals[2], vals[3], vals[4])
@@ -229,8 +229,8 @@ def truncated_free_speed(C: float, h_0: float, k_F: float, T_F: float, mu_0: flo
 def onebounce_calibration():
     """((gamma_0, z, k_F, T_F) -> mu_0, -> Ch_0), mpmath: theory.onebounce.calibration."""
     def build():
-        from . import onebounce as ob
-        from . import symbols as S
+        from rayleigh_walker.theory.paper import onebounce as ob
+        from rayleigh_walker.theory.machinery import symbols as S
         cal = ob.calibration()
         args = (S.gamma_0, S.z, S.k_F, S.T_F)
         return {"functions": [(args, cal[S.mu_0], "mpmath", False), (args, cal[ob.Ch_0], "mpmath", False)]}
@@ -242,7 +242,7 @@ def onebounce_orbit_functions():
     frequency relation and radius equation (theory.onebounce.orbit_relations), params (m, mu_0, Ch_0, k_F, T_F,
     kappa)."""
     def build():
-        from . import onebounce as ob
+        from rayleigh_walker.theory.paper import onebounce as ob
         _, freq, radius = ob.orbit_relations()
         return {"functions": [((ob.Omega,) + ob.PARAMS, freq.rhs, "mpmath", False),
                               ((ob.R, ob.Omega) + ob.PARAMS, radius.lhs - radius.rhs, "mpmath", False)]}
@@ -254,9 +254,9 @@ def corotating_matrices(name: str, backend: str, sense: int = 1):
     mods = "mpmath" if backend == "mpmath" else ["numpy", "scipy"]
 
     def build():
-        from .corotating import matrices
-        from .models import get
-        from . import symbols as S
+        from rayleigh_walker.theory.steps.corotating import matrices
+        from rayleigh_walker.theory.models import get
+        from rayleigh_walker.theory.machinery import symbols as S
         m = get(name)
         A0, Ad, _, _ = matrices(m, sense, closed=False)
         args = (S.R, S.Omega) + m.symbols
@@ -267,8 +267,8 @@ def corotating_matrices(name: str, backend: str, sense: int = 1):
 def onebounce_prefactor():
     """(nu, eps) -> a from the short-memory series (numpy), theory.onebounce.short_memory_prefactor."""
     def build():
-        from . import onebounce as ob
-        from . import symbols as S
+        from rayleigh_walker.theory.paper import onebounce as ob
+        from rayleigh_walker.theory.machinery import symbols as S
         _, series = ob.short_memory_prefactor()
         return {"functions": [((ob.nu, S.eps), series, "numpy", False)]}
     return generate("onebounce/prefactor/numpy", build)["functions"][0]
@@ -278,8 +278,8 @@ def paper_cubic():
     """(Gamma -> [coefficients of Q, highest first], Gamma -> [Routh-Hurwitz quantities, each > 0 when stable])
     of the paper's model (theory.roots), math back end."""
     def build():
-        from . import roots
-        from . import symbols as S
+        from rayleigh_walker.theory.steps import roots
+        from rayleigh_walker.theory.machinery import symbols as S
         Q = roots.factored(_paper())
         conds, _ = roots.routh_hurwitz(_paper())
         return {"functions": [((S.Gamma,), [Q.coeff_monomial(S.lam**k) for k in (3, 2, 1, 0)], "math", False),
@@ -300,8 +300,8 @@ def pathmemory():
     prefactor(u, beta) -> (rho_0, rho_2, delta_u)."""
     def build():
         import sympy as sp
-        from . import pathmemory as pm
-        from . import symbols as S
+        from rayleigh_walker.theory.paper import pathmemory as pm
+        from rayleigh_walker.theory.machinery import symbols as S
         P = pm.PARAMS
         gv = pm.group_values()
         cal = pm.calibration()

@@ -6,51 +6,91 @@ of no argument; every pipeline step is a function of a model, run here on the pa
 """
 from __future__ import annotations
 
-from importlib import import_module
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:                       # this module stays cheap to import: the CLI lists its names
-    from .derived import Derived
+    from rayleigh_walker.theory.machinery.derived import Derived
 
 
 def _paper_model():
-    from .models import get
+    from rayleigh_walker.theory.models import get
     return get("rayleigh")
 
 
-def _step(module: str, *extra: str):
-    """The step `module`.derive(paper model), then the extra derivations of the paper (modules of no argument)."""
-    def run():
-        out = dict(import_module(f"{__package__}.{module}").derive(_paper_model()))
-        for e in extra:
-            out.update(import_module(f"{__package__}.{e}").derive())
-        return out
-    return run
+def _on_paper(step):
+    """A pipeline step's derive(model), run on the paper's model."""
+    return lambda: dict(step.derive(_paper_model()))
 
 
-def _plain(module: str):
-    return lambda: import_module(f"{__package__}.{module}").derive()
+def _model():
+    from rayleigh_walker.theory.paper import dimensionless
+    return dimensionless.derive()
+
+
+def _appendix():
+    from rayleigh_walker.theory.paper import propulsion
+    return propulsion.derive()
+
+
+def _symmetry():
+    from rayleigh_walker.theory.steps import symmetry
+    return {d.label: d for d in (symmetry.equivariance(_paper_model()), symmetry.chirality(_paper_model()))}
+
+
+def _energy():
+    from rayleigh_walker.theory.steps import energy
+    return _on_paper(energy)()
+
+
+def _orbits():
+    from rayleigh_walker.theory.steps import circular
+    return _on_paper(circular)()
+
+
+def _linearization():
+    from rayleigh_walker.theory.steps import linearize
+    return _on_paper(linearize)()
+
+
+def _rotating_frame():
+    from rayleigh_walker.theory.steps import corotating
+    return _on_paper(corotating)()
 
 
 def _floquet():
-    from . import hill, roots
+    from rayleigh_walker.theory.steps import hill, roots
     return {**hill.derive(_paper_model()), **roots.derive(_paper_model())}
+
+
+def _tones():
+    from rayleigh_walker.theory.paper import reduced
+    from rayleigh_walker.theory.steps import tones
+    return {**tones.derive(_paper_model()), **reduced.derive()}
+
+
+def _one_bounce():
+    from rayleigh_walker.theory.paper import onebounce
+    return onebounce.derive()
+
+
+def _path_memory():
+    from rayleigh_walker.theory.paper import pathmemory
+    return pathmemory.derive()
 
 
 #: derivation name -> function returning {label: Derived}
 DERIVATIONS = {
-    "model": _plain("model"),
-    "appendix": _plain("propulsion"),
-    "symmetry": lambda: {d.label: d for d in (import_module(f"{__package__}.symmetry").equivariance(_paper_model()),
-                                               import_module(f"{__package__}.symmetry").chirality(_paper_model()))},
-    "energy": _step("energy"),
-    "orbits": _step("circular"),
-    "linearization": _step("linearize"),
-    "rotating-frame": _step("corotating"),
+    "model": _model,
+    "appendix": _appendix,
+    "symmetry": _symmetry,
+    "energy": _energy,
+    "orbits": _orbits,
+    "linearization": _linearization,
+    "rotating-frame": _rotating_frame,
     "floquet": _floquet,
-    "tones": _step("tones", "reduced"),
-    "one-bounce": _plain("onebounce"),
-    "path-memory": _plain("pathmemory"),
+    "tones": _tones,
+    "one-bounce": _one_bounce,
+    "path-memory": _path_memory,
 }
 
 

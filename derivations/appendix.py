@@ -1,7 +1,0 @@
-"""Derivation script: `python -m rayleigh_walker.derivations.appendix` prints the 'appendix' derivation step by step."""
-import sys
-
-from .cli import main
-
-if __name__ == "__main__":
-    sys.exit(main(["derive", "appendix", "--steps"]))

@@ -1,0 +1,17 @@
+"""The claims ledger: each quantitative statement of the paper, one entry, and the one verdict policy.
+
+Holds `verdicts` (the policy), `claims` (the entry type and registry) and one module of entries per part of
+the paper (foundation, stability, transients, spectra, onebounce, friction, pathmemory).
+
+May import: `rayleigh_walker.theory`, `rayleigh_walker.numerics` and this folder; never the CLI, the report
+or the figures (`derivations.report`, `derivations.cli`), which use it.
+"""
+from __future__ import annotations
+
+
+def load() -> dict:
+    """Every claim, {id: Claim}: each ledger module registers its entries on import."""
+    from rayleigh_walker.derivations.ledger import (foundation, friction, onebounce, pathmemory,  # noqa: F401
+                                                    spectra, stability, transients)
+    from rayleigh_walker.derivations.ledger.claims import CLAIMS
+    return CLAIMS

@@ -1,0 +1,289 @@
+"""Ledger entries of the path-memory model the paper rests on (Sec. II A, II B, III A, III D).
+
+The runs they share (the calibrated path over memory, the orbit map of the stated drop, an unstable transient)
+are computed once, by `runs()`; `reproduce` starts them ahead on a second core (`start_ahead`).
+
+The calibrated path: the paper's drop (theory.paper: D = 600 um at the assumed density, lambda_F, T_F) with the
+path-memory drag D and wave amplitude A calibrated at each Me to the exact free speed V_0 = 10 mm/s and
+T_V = m/gamma_0 = 0.14 s (the paper's definition, gamma_0 of the low-memory expansion), in the well of the
+paper's Gamma = 1/(omega T_V) = 25.5 (omega^2 = kappa/m).
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from rayleigh_walker.numerics.methods import parallel
+from rayleigh_walker.numerics.studies import pathmemory as PM
+from rayleigh_walker.theory.paper import printed as paper
+
+from rayleigh_walker.derivations.ledger.claims import Outcome, claim
+from rayleigh_walker.derivations.ledger.verdicts import Check, against, exact
+
+A = paper.PREFACTOR_A
+M_EXP = float(paper.MEMORY.value)                      # the experiments' memory, M = 7
+PATH_MEMORIES = (0.25, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 15.0, 20.0)
+MAP_MEMORIES = (10.0, 20.0, 40.0)                       # the orbit map of the stated drop (high memory)
+MAP_POINTS = 6                                          # stability points along each branch
+TRANSIENT_MEMORY = 20.0                                 # the unstable orbit of the stated drop whose growth is shown
+#: the issue's bands for "the Rayleigh reduction describes the path memory"
+BANDS = (0.01, 0.05)
+
+
+def _compute(_=None) -> dict:
+    """Every path-memory run of the ledger and the figures (a module-level function: it runs in a second process)."""
+    path = PM.calibrated_path(PATH_MEMORIES, check=True)
+    mp = PM.orbit_map(MAP_MEMORIES, points=MAP_POINTS)
+    p = PM.PathMemoryParameters.default(Me=TRANSIENT_MEMORY)
+    orbs = PM.orbits(p)
+    o = max((q for q in orbs if not q.stable), key=lambda q: q.rightmost.real, default=None)
+    tr = None
+    if o is not None:
+        T = 2 * math.pi / o.orbital_frequency
+        t_end = min(8 * T, math.log(1e3) / max(o.rightmost.real, 1e-3 / T))
+        traj = PM.integrate(p, PM.on_orbit(o, 1e-6), t_end, step=PM.default_step(p, T))
+        tr = {"orbit": o, "t": traj.t, "r": traj.r, "measured": PM.measured_rate(traj, o), "step": traj.step}
+    return {"path": path, "map": mp, "transient": tr}
+
+
+_AHEAD = parallel.Ahead()
+
+
+def start_ahead() -> None:
+    """Start `_compute` beside this process (numerics.parallel.Ahead); `runs()` collects it."""
+    if runs.cache_info().currsize == 0:
+        _AHEAD.start(_compute, None)
+
+
+def cancel_ahead() -> None:
+    _AHEAD.cancel()
+
+
+@lru_cache(maxsize=None)
+def runs() -> dict:
+    got = _AHEAD.collect()
+    return got[0] if got else _compute()
+
+
+def _at(path, Me):
+    return next(q for q in path if q.Me == Me)
+
+
+def _crossing(xs, ys, level):
+    """The first x where ys crosses level (linear interpolation), or None."""
+    for i in range(len(xs) - 1):
+        if (ys[i] - level) * (ys[i + 1] - level) <= 0 and ys[i] != ys[i + 1]:
+            return xs[i] + (level - ys[i]) * (xs[i + 1] - xs[i]) / (ys[i + 1] - ys[i])
+    return None
+
+
+# --- rayleigh-from-path-memory ------------------------------------------------------------------------
+
+def _free_speed_check() -> float:
+    """The closed-form free speed against brentq on the straight-walking balance by scipy quad (rel.)."""
+    p = PM.PathMemoryParameters.paper_drop(M_EXP)
+    V = PM.quad_free_speed(p)
+    return abs(V - p.free_speed) / V
+
+
+@claim("rayleigh-from-path-memory", "Sec. III A", "the Rayleigh form Eq. (2) \"may also be derived from the "
+       "integrodifferential formulation developed by Oza et al.\" (the low-memory limit of the path memory)")
+def _rayleigh_from_path_memory():
+    from rayleigh_walker.theory.paper import pathmemory as tpm
+    low = tpm.low_memory()
+    d, nxt = low["path-memory-low-memory"], low["path-memory-next-terms"]
+    path = runs()["path"]
+    q = _at(path, M_EXP)
+    r_u, r_eps = 5 / 6 * q.u**2, q.eps
+    parts = (exact("Eq. (2) is the expansion through T_M^4 (the jerk term left out), with the mass m + m_a",
+                   d.comparison.agrees, d.comparison.detail),)
+    u_small = math.sqrt(6 / 5 * 0.1)                      # the quintic term below 10% of the cubic
+    me_small = u_small / q.u * M_EXP
+    detail = (f"the force along any path x(t - sigma) = x - v sigma + a sigma^2/2 - ... integrated term by term: "
+              f"{d.comparison.detail}. Order: Eq. (2) keeps the terms in u = k_F V T_M (u and u^3, the linear and cubic "
+              f"friction) at eps^0 and the added mass at eps^1, eps = Omega T_M (memory length over the curvature radius); "
+              f"the first dropped terms are, relative to the last kept ones, {nxt.equation.rhs[0]} (quintic/cubic) and "
+              f"eps (jerk/added mass). For the paper's drop at M = {M_EXP:g} (calibrated path): u = {q.u:.3f}, so the "
+              f"quintic term is {r_u:.2f} times the cubic, and eps = {r_eps:.4f}"
+              + ("" if not (r_u > 1 and r_eps < 0.1) else ": the first dropped term in eps is below a tenth of the "
+                 "last kept one, the first dropped term in u is larger than the last kept one")
+              + f"; the quintic term stays below 10% of the cubic only for u < {u_small:.2f}, Me < {me_small:.2f} "
+              "at this drop")
+    checks = (Check("free speed: the closed form against brentq on the balance integrated by scipy quad (rel.)",
+                    _free_speed_check(), 1e-9),)
+    return Outcome(None, parts, detail, checks,
+                   numbers={"u_M7": q.u, "quintic_over_cubic_M7": r_u, "eps_M7": r_eps, "Me_u_small": me_small},
+                   summary=("The expansion of the path-memory force in the memory time gives Eq. (2) exactly, with "
+                            "the mass m + m_a, at order T_M^4 (u^3 and eps^1)" if d.comparison.agrees else
+                            "The expansion of the path-memory force in the memory time differs from Eq. (2)")
+                           + f"; at the paper's M = {M_EXP:g} the expansion "
+                           f"parameter u = k_F V_0 T_M is {q.u:.2f}, so the first dropped term is {r_u:.1f} times the "
+                           f"last kept one.")
+
+
+# --- orbit-prefactor-path-memory ------------------------------------------------------------------------
+
+@claim("orbit-prefactor-path-memory", "Sec. II B and III A",
+       f"a = R omega/V_0 ~ {A} comes from the radial term of a higher-order expansion of the integro-differential "
+       "model (Bush et al. 2014)", A)
+def _prefactor_path_memory():
+    from rayleigh_walker.theory.paper import pathmemory as tpm
+    path = runs()["path"]
+    Me = [q.Me for q in path]
+    a = [q.a for q in path]
+    q7 = _at(path, M_EXP)
+    lo, hi = A.value - A.uncertainty, A.value + A.uncertainty
+    me_star = _crossing(Me, a, A.value)
+    me_hi, me_lo = _crossing(Me, a, lo), _crossing(Me, a, hi)      # a decreases with memory
+    pref = tpm.prefactor()
+    series_err = max(abs(q.a_series / q.a - 1) for q in path)
+    parts = (against(f"a at the experiments' memory M = {M_EXP:g}", q7.a, A),
+             exact("the radial term (an added mass m_a/m (1 + u^2)^(-3/2) in the radial balance) carries a",
+                   pref.comparison.agrees, pref.comparison.detail))
+    where = (f"a = {A.value:g} at Me = {me_star:.3f}; within {A} for Me in [{me_lo:.3f}, {me_hi:.3f}]"
+             if me_star is not None and me_lo is not None and me_hi is not None else
+             f"a never reaches {A} on the path (Me = {Me[0]:g} to {Me[-1]:g}: a = {a[0]:.3f} to {a[-1]:.3f})")
+    detail = (f"the paper's drop calibrated at each Me to V_0 = {paper.DROP_SPEED} and T_V = {paper.T_V} (Gamma = "
+              f"{paper.GAMMA_EXPERIMENT.text}); the exact orbit (memory integrals, Newton on both balances) gives "
+              + ", ".join(f"Me = {q.Me:g}: a = {q.a:.4f}" for q in path if q.Me in (0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 20.0))
+              + f". {where}. The low-memory series sqrt(1 + (m_a/m)(1 + u^2)^(-3/2)) is within {series_err:.1e} of the "
+              f"exact a everywhere on the path (eps <= {max(q.eps for q in path):.2f})"
+              + (": a is the radial term" if series_err < 1e-3 else "")
+              + ("; a falls monotonically with memory on the path" if all(x > y for x, y in zip(a, a[1:])) else ""))
+    worst = max(q.residual_quad for q in path)
+    checks = (Check("orbit balances at every computed orbit, integrated by scipy quad period by period (max rel.)",
+                    worst, 1e-9),)
+    numbers = {"a_M7": q7.a, "a_series_M7": q7.a_series}
+    if me_star is not None:
+        numbers["Me_a_1p2"] = me_star
+    if me_lo is not None and me_hi is not None:
+        numbers |= {"Me_band_lo": me_lo, "Me_band_hi": me_hi}
+    return Outcome(q7.a, parts, detail, checks, numbers=numbers,
+                   summary=(f"The radial term does give a = {A}, at Me = {me_lo:.2f} to {me_hi:.2f} (a = 1.2 at "
+                            f"Me = {me_star:.2f}); at the experiments' M = {M_EXP:g} a = {q7.a:.3f}"
+                            + (", outside it, for the paper's drop." if not parts[0].holds else ".")
+                            if me_star is not None and me_lo is not None and me_hi is not None else
+                            f"The radial term gives a = {q7.a:.3f} at M = {M_EXP:g} and never {A} on the path."))
+
+
+# --- low-memory-regime -------------------------------------------------------------------------------------
+
+def regime_deviations(path):
+    """Per point: (radius, rate, tone) deviations of the Rayleigh reduction from the path memory (relative)."""
+    return [(abs(q.radius_rayleigh / q.radius - 1), abs(q.rate_rayleigh / q.rate - 1), abs(q.tone_rayleigh / q.tone - 1))
+            for q in path]
+
+
+def regime_limits(path):
+    """{(quantity, band): the largest Me up to which the deviation stays within the band (from the lowest Me)}."""
+    devs = regime_deviations(path)
+    out = {}
+    for k, name in enumerate(("radius", "rate", "tone")):
+        for band in BANDS:
+            last = None
+            for q, dv in zip(path, devs):
+                if dv[k] <= band:
+                    last = q
+                else:
+                    break
+            out[(name, band)] = None if last is None else last.Me
+    return out
+
+
+@claim("low-memory-regime", "Sec. II A, III A", "the low memory regime, where the Rayleigh description holds, is the "
+       "one where the memory length S_M = M V_0 T_F is smaller than the curvature radius of the trajectory")
+def _low_memory_regime():
+    path = runs()["path"]
+    lim = regime_limits(path)
+    devs = dict(zip((q.Me for q in path), regime_deviations(path)))
+    q7 = _at(path, M_EXP)
+    where5 = [v for (n, b), v in lim.items() if b == 0.05]
+    me5 = min((v for v in where5 if v is not None), default=None)
+    ratio5 = next((q.memory_over_radius for q in path if q.Me == me5), None)
+    inside = [q for q in path if q.memory_over_radius < 1]
+    holds_inside = all(max(devs[q.Me]) <= 0.05 for q in inside)
+    parts = (exact("the Rayleigh reduction's radius, rate and f_1^+ stay within 5% wherever S_M < R", holds_inside,
+                   f"S_M/R < 1 at {len(inside)} of the {len(path)} computed Me (largest S_M/R = "
+                   f"{max(q.memory_over_radius for q in path):.3f}); all three within 5% up to Me = {me5}"),
+             exact(f"within 5% at the experiments' M = {M_EXP:g} (S_M/R = {q7.memory_over_radius:.3f})",
+                   max(devs[M_EXP]) <= 0.05, "deviations (radius, rate, f_1^+) = "
+                   + ", ".join(f"{v:.3g}" for v in devs[M_EXP])))
+    rows = "; ".join(f"{name} within {band:.0%} up to Me = {v if v is not None else 'none'}"
+                     for (name, band), v in lim.items())
+    detail = (f"the Rayleigh reduction (mass m + m_a, gamma_0 of the low-memory expansion, the exact V_0: Eq. (2) with "
+              f"omega_M^2 = kappa/(m + m_a), T_V = (m + m_a)/gamma_0) against the path memory along the calibrated "
+              f"path: {rows}. At the 5% limit (Me = {me5}) S_M/R = {ratio5:.4f}; per Me (radius, rate, tone): "
+              + "; ".join(f"{Me:g}: " + "/".join(f"{x:.2g}" for x in dv) for Me, dv in devs.items()))
+    numbers = {f"Me_{name}_{int(band * 100)}pct": v for (name, band), v in lim.items() if v is not None}
+    numbers |= {"S_M_over_R_M7": q7.memory_over_radius, "rate_deviation_M7": devs[M_EXP][1],
+                "radius_deviation_M7": devs[M_EXP][0], "tone_deviation_M7": devs[M_EXP][2]}
+    if ratio5 is not None:
+        numbers["S_M_over_R_at_5pct"] = ratio5
+    checks = (Check("orbit balances at every computed orbit, integrated by scipy quad period by period (max rel.)",
+                    max(q.residual_quad for q in path), 1e-9),)
+    return Outcome(me5, parts, detail, checks, numbers=numbers,
+                   summary=f"The Rayleigh reduction stays within 5% of the path memory only up to Me = {me5} "
+                           f"(S_M/R = {ratio5:.3f} there); at M = {M_EXP:g} its convergence rate is off by "
+                           f"{devs[M_EXP][1]:.0%} and its radius by {devs[M_EXP][0]:.0%} while S_M/R = "
+                           f"{q7.memory_over_radius:.3f}" + (": a memory length below the curvature radius does not keep "
+                           "the reduction within 5%." if not holds_inside else "."))
+
+
+# --- short-memory-linear-stability --------------------------------------------------------------------------
+
+@claim("short-memory-linear-stability", "Sec. III D", "a linear perturbative approach of the complete dynamical "
+       "equation could recover a linear stability at short memory, arising from terms of higher symmetry")
+def _short_memory_stability():
+    from rayleigh_walker.theory.paper import pathmemory as tpm
+    r = runs()
+    path = r["path"]
+    stable_all = all(q.stable for q in path)
+    q7 = _at(path, M_EXP)
+    sm = tpm.short_memory()
+    rows = []
+    unstable_frac = {}
+    for Me, brs in r["map"].items():
+        st = np.concatenate([b["stability"] for b in brs]) if brs else np.zeros((0, 5))
+        n = len(st)
+        k = int(np.sum(st[:, 3] == 0)) if n else 0
+        unstable_frac[Me] = k / n if n else float("nan")
+        rows.append(f"Me = {Me:g}: {k} of {n} sampled orbits unstable")
+    parts = (exact("at short memory every root but the rotation root has Re < 0 (strict linear stability)", stable_all,
+                   f"on the calibrated path, Me = {path[0].Me:g} to {path[-1].Me:g}: "
+                   + ("all stable" if stable_all else "unstable at " + ", ".join(f"{q.Me:g}" for q in path
+                                                                                   if not q.stable)))),
+    from rayleigh_walker.theory.steps import corotating
+    kept = corotating.rotation_is_null(tpm.model(), 1)
+    first, full = (1 - PM.ETA) * PM.STAGES[0], 1 - PM.ETA
+    detail = (f"the rotation root lambda = 0 is kept exactly by any rotation-invariant force (the identity (B_0 + M_d)"
+              f"(0, R) = J b holds under the memory integral, point by point: {kept})"
+              + (", so no term of higher symmetry removes it" if kept else "")
+              + f". The rightmost other zero of the path-memory characteristic function (argument principle in a box "
+              f"right of -{first:.3g}/T_M, widened to -{full:.3g}/T_M when it holds the rotation root alone; Newton): on "
+              "the calibrated path it has -Re = "
+              + ", ".join(f"{q.rate:.3g}/s (Me = {q.Me:g})" for q in path if q.Me in (0.5, 2.0, 7.0, 20.0))
+              + f", against the Rayleigh reduction's {q7.rate_rayleigh:.3g}/s"
+              + (" (stable too)" if q7.rate_rayleigh > 0 else "")
+              + f": at M = {M_EXP:g} the path memory damps the slow pair {q7.rate / q7.rate_rayleigh:.1f} "
+              f"times faster. {sm.comparison.detail}"
+              + (": the extra damping is beyond the Rayleigh reduction" if sm.comparison.agrees and
+                 q7.rate > q7.rate_rayleigh else "")
+              + ". At high memory, the stated drop of models/path_memory.py: " + "; ".join(rows))
+    numbers = {"rate_M7": q7.rate, "rate_rayleigh_M7": q7.rate_rayleigh, "damping_ratio_M7": q7.rate / q7.rate_rayleigh}
+    numbers |= {f"unstable_fraction_Me{int(Me)}": v for Me, v in unstable_frac.items() if v == v}
+    tr = r["transient"]
+    checks = ()
+    if tr is not None:
+        pred = tr["orbit"].rightmost.real
+        checks = (Check(f"growth rate of an unstable orbit (stated drop, Me = {TRANSIENT_MEMORY:g}) measured by the "
+                        "integrator against its rightmost root (rel.)", abs(tr["measured"][0] / pred - 1), 0.03),)
+    return Outcome(None, parts, detail, checks, numbers=numbers,
+                   summary=("On the calibrated path (Me = {:g} to {:g}) the path-memory linearisation is strictly "
+                            "stable apart from the rotation root".format(path[0].Me, path[-1].Me) if stable_all else
+                            "On the calibrated path the path-memory linearisation is not strictly stable everywhere")
+                           + f", and at M = {M_EXP:g} it damps the slow pair {q7.rate / q7.rate_rayleigh:.1f} times "
+                           f"faster than the Rayleigh reduction; at high memory, for the stated drop, "
+                           + ", ".join(f"{100 * f:.0f}% (Me = {Me:g})" for Me, f in unstable_frac.items() if f == f)
+                           + " of the sampled orbits are unstable.")

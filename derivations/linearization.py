@@ -1,7 +1,0 @@
-"""Derivation script: `python -m rayleigh_walker.derivations.linearization` prints the 'linearization' derivation step by step."""
-import sys
-
-from .cli import main
-
-if __name__ == "__main__":
-    sys.exit(main(["derive", "linearization", "--steps"]))

@@ -1,0 +1,173 @@
+"""`reproduce`: run every claim, write report.json, report.md, equations.tex(.pdf) and figures/.
+
+Everything is written into a temporary folder beside DIR and moved into place at the end, so a
+failing run leaves nothing half-written.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+
+from rayleigh_walker.theory.machinery import latex
+
+from rayleigh_walker.derivations import ledger
+from rayleigh_walker.derivations.ledger import claims as ledger_claims
+from rayleigh_walker.derivations.ledger import pathmemory as ledger_pathmemory
+from rayleigh_walker.derivations import progress
+from rayleigh_walker.derivations.ledger import verdicts
+from rayleigh_walker.derivations.report.equations import all_equations
+from rayleigh_walker.derivations.report.figures import FIGURES, MEMORY_JOBS
+
+
+def pdflatex_available() -> bool:
+    return shutil.which("pdflatex") is not None
+
+
+def compile_pdf(tex_path: str) -> str | None:
+    """Compile with pdflatex -no-shell-escape -halt-on-error in the file's folder; return the PDF path."""
+    folder, name = os.path.split(os.path.abspath(tex_path))
+    cmd = ["pdflatex", "-no-shell-escape", "-halt-on-error", "-interaction=nonstopmode", name]
+    res = subprocess.run(cmd, cwd=folder, capture_output=True, text=True, timeout=120)
+    if res.returncode != 0:
+        tail = "\n".join(res.stdout.splitlines()[-15:])
+        raise RuntimeError(f"pdflatex failed on {name}:\n{tail}")
+    for ext in (".aux", ".log"):
+        p = os.path.join(folder, name[:-4] + ext)
+        if os.path.exists(p):
+            os.remove(p)
+    return os.path.join(folder, name[:-4] + ".pdf")
+
+
+def _md_cell(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v).replace("|", "\\|").replace("\n", " ")
+
+
+def markdown(rows: list[dict]) -> str:
+    counts = {v: sum(r["verdict"] == v for r in rows) for v in verdicts.VERDICTS}
+    out = ["# rayleigh-walker: claims ledger", "",
+           "Labousse & Perrard, *Non-Hamiltonian features of a classical pilot-wave dynamics*, PRE 2014.",
+           "Units of Eq. (3): time 1/omega, lengths V_0/omega; mu = log(rho)/pi, Im mu in (-1, 1]; "
+           "frequencies in units of the orbital frequency.", "", verdicts.POLICY, "",
+           "Verdicts: " + ", ".join(f"{v}: {n}" for v, n in counts.items()), "",
+           "| id | where | paper | paper value | toolkit value | verdict | detail |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append("| " + " | ".join(_md_cell(r[k]) for k in
+                                     ("id", "where", "paper", "paper_value", "toolkit_value", "verdict", "detail")) + " |")
+    out += ["", "Findings: [findings.md](findings.md)", "",
+            "Figures: " + ", ".join(f"[{n}](figures/{n})" for n in FIGURES), "",
+            "Run ahead on a second core while the claims above were evaluated (numerics.parallel.ahead): the "
+            "one-bounce memory sweeps and transients (onebounce_memory.json and its figure), and the path-memory "
+            "runs (the calibrated path over Me, the orbit map of the stated drop at Me = "
+            + ", ".join(f"{m:g}" for m in ledger_pathmemory.MAP_MEMORIES) + ", its unstable transient). "
+            "Cached on disk: only the generated code (theory/codegen.py), never a result.", "",
+            "Equations: [equations.tex](equations.tex)" + (" ([pdf](equations.pdf))" if pdflatex_available() else ""), ""]
+    return "\n".join(out)
+
+
+def findings(report: dict) -> str:
+    """report/findings.md: one short paragraph per claim, generated from report.json alone."""
+    out = ["# rayleigh-walker: findings", "",
+           "Generated from report.json by `reproduce`; the numbers and verdicts are those of the ledger.", ""]
+    for c in report["claims"]:
+        line = f"- **{c['id']}** ({c['where']}): *{c['verdict']}*. {c['summary']}"
+        if len(c["parts"]) > 1:
+            parts = verdicts.describe_parts(verdicts.Part.from_json(p) for p in c["parts"])
+            line += f" {parts[0].upper()}{parts[1:]}."
+        failed = [k["description"] for k in c["checks"] if not k["passed"]]
+        if failed:
+            line += " Failed check: " + "; ".join(failed) + "."
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def check_writable(out_dir: str) -> None:
+    """Raise OSError (one line) if out_dir cannot be created or written."""
+    if not out_dir or not out_dir.strip():
+        raise OSError(f"--out={out_dir!r}: empty; allowed: a folder path")
+    target = os.path.abspath(out_dir)
+    if os.path.exists(target) and not os.path.isdir(target):
+        raise OSError(f"--out={out_dir!r}: exists and is not a directory")
+    parent = target
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        raise OSError(f"--out={out_dir!r}: {parent!r} is not a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OSError(f"--out={out_dir!r}: {parent!r} is not writable")
+    try:
+        probe = tempfile.mkdtemp(prefix=".rw-probe-", dir=parent)
+        os.rmdir(probe)
+    except OSError as err:
+        raise OSError(f"--out={out_dir!r}: cannot write there ({err.strerror})") from None
+
+
+def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
+    """Write the report into out_dir (see the module docstring); progress on stderr as
+    derivations.progress is configured (a bar over the stages: each claim, the equations, each figure)."""
+    check_writable(out_dir)
+    target = os.path.abspath(out_dir)
+    parent = os.path.dirname(target)
+    os.makedirs(parent, exist_ok=True)
+    claims = list(ledger.load().values())
+    pdf = with_pdf and pdflatex_available()
+    names = ([f"claim {c.id}" for c in claims] + ["equations.tex"] + (["equations.pdf"] if pdf else [])
+             + [f"figure {n}" for n in FIGURES] + ["onebounce_memory.json"])
+    tmp = tempfile.mkdtemp(prefix=".rw-report-", dir=parent)
+    from rayleigh_walker.numerics.studies import memory
+    memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
+    ledger_pathmemory.start_ahead()          # the path-memory runs (calibrated path, orbit map, transient) too
+    try:
+        with progress.stages(names, "reproduce") as say:
+            rows = []
+            for c in claims:
+                say(f"claim {c.id}")
+                rows.append(ledger_claims.evaluate(c))
+            report = {"policy": verdicts.POLICY, "claims": rows}
+            with open(os.path.join(tmp, "report.json"), "w") as f:
+                json.dump(report, f, indent=2)
+            with open(os.path.join(tmp, "report.md"), "w") as f:
+                f.write(markdown(rows))
+            with open(os.path.join(tmp, "findings.md"), "w") as f:
+                f.write(findings(report))
+            say("equations.tex")
+            tex = os.path.join(tmp, "equations.tex")
+            with open(tex, "w") as f:
+                f.write(latex.document(all_equations()))
+            if pdf:
+                say("equations.pdf")
+                compile_pdf(tex)
+            fig_dir = os.path.join(tmp, "figures")
+            os.makedirs(fig_dir)
+            for name, fn in FIGURES.items():
+                say(f"figure {name}")
+                fn(fig_dir)
+            say("onebounce_memory.json")
+            with open(os.path.join(tmp, "onebounce_memory.json"), "w") as f:
+                json.dump(memory.table(MEMORY_JOBS), f, indent=2)
+        _move_into_place(tmp, target)
+    finally:
+        memory.cancel_background()
+        ledger_pathmemory.cancel_ahead()
+        if os.path.exists(tmp):
+            shutil.rmtree(tmp, ignore_errors=True)
+    return rows
+
+
+def _move_into_place(tmp: str, target: str) -> None:
+    if not os.path.exists(target):
+        os.rename(tmp, target)
+        return
+    for root, _dirs, files in os.walk(tmp):
+        rel = os.path.relpath(root, tmp)
+        dest = os.path.join(target, rel) if rel != "." else target
+        os.makedirs(dest, exist_ok=True)
+        for fn in files:
+            os.replace(os.path.join(root, fn), os.path.join(dest, fn))

@@ -1,0 +1,7 @@
+"""Derivation script: `python -m rayleigh_walker.derivations.scripts.appendix` prints the 'appendix' derivation step by step."""
+import sys
+
+from rayleigh_walker.derivations.cli import main
+
+if __name__ == "__main__":
+    sys.exit(main(["derive", "appendix", "--steps"]))

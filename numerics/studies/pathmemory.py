@@ -1,0 +1,836 @@
+"""The path-memory model in numbers: free walking, every circular orbit up to a radius, their stability, and
+an integrator for the integro-differential equation (SI units throughout).
+
+Everything evaluated here is generated code from theory.pathmemory (theory.generated.pathmemory): the groups,
+the closed-form free speed, the orbit integrands, the co-rotating kernels and the memory kernel.
+
+Memory integrals on an orbit. On a circle the integrands are periodic in the lag sigma with the orbital
+period T = 2 pi/Omega (the chord x(t) - x(t - sigma) is), so with z = 1/T_M + lambda (Re z > 0)
+
+    integral_0^oo f(sigma) e^{-z sigma} d sigma = integral_0^T f e^{-z sigma} d sigma / (1 - e^{-z T})      (exact),
+
+evaluated by composite Gauss-Legendre quadrature over one period (`GL_NODES` nodes per panel: exact for
+polynomials of degree 2 GL_NODES - 1 on each panel; panels no wider than T_M and than half the period of the
+fastest oscillation of the integrand, the chord's Bessel argument or e^{-i Im(lambda) sigma}: the rule's
+error on e^{i theta} over half a turn is ~1e-19). Where the
+period is longer than `TAIL` memory times over the region's decay rate, the integral is cut at that length
+instead and the tail is bounded by e^{-TAIL} times the integrand's bound (a relative 2e-16 for TAIL = 36).
+
+Why hand-written quadrature: scipy.integrate.quad integrates one integrand at a time, while the orbit scan
+and the contour integrals need the same integrals at thousands of (R, Omega) or lambda at once, on a
+periodic integrand whose period is known; the composite rule is vectorised over all of them (the nodes
+are scipy.special.roots_legendre's).
+
+Orbits: for each radius of a grid the tangential balance D (R Omega)^2 = (m g A/T_F)(1 - (1/T_M) integral
+J_0 e^{-sigma/T_M}) (derived J_0 form) is scanned in the orbital speed for every sign change and solved
+(brentq); the roots of neighbouring radii are joined into branches, along which the radial balance
+kappa R = m R Omega^2 + F_r changes sign at the orbits, which are then polished by Newton's method on both
+balances. Stability: the characteristic function det C(lambda) of the co-rotating linearisation (derived,
+theory.corotating) is entire after the periodic reduction's factor is multiplied in; its zeros in the box
+Re lambda in [-(1 - ETA)/T_M, B], |Im lambda| <= B (B bounds every zero there) are counted by the argument
+principle (numerics.argument), located by bisecting the box and polished by Newton (scipy.optimize.newton).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+
+from rayleigh_walker.numerics.methods.parallel import DEFAULT
+from rayleigh_walker.theory import generated as G
+from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
+
+GL_NODES = 12
+TAIL = 36.0
+ETA = 0.5                       # roots are sought right of -(1 - ETA)/T_M
+SPLIT = 0.5 + 0.0371            # where find_zeros bisects a box
+STAGES = (1 / 16, 1.0)          # stability_of looks right of -(1 - ETA)/T_M times these, in turn
+NAMES = ("m", "D", "A", "k_F", "T_F", "Me", "kappa", "g")
+UNITS = {"m": "kg", "D": "kg/s", "A": "m", "k_F": "1/m", "T_F": "s", "Me": "", "kappa": "N/m", "g": "m/s^2"}
+OPTION = {"m": "mass", "D": "drag", "A": "wave-amplitude", "k_F": "k-faraday", "T_F": "t-faraday", "Me": "memory",
+          "kappa": "kappa", "g": "gravity"}
+
+
+def _fn():
+    return G.pathmemory()
+
+
+@lru_cache(maxsize=None)
+def _legendre(n: int):
+    from scipy.special import roots_legendre
+    x, w = roots_legendre(n)
+    return (x + 1) / 2, w / 2          # on [0, 1]
+
+
+def _composite(length, panels: int, n: int = GL_NODES):
+    """Nodes and weights of the composite rule on [0, length] (length: array (k,) -> (k, panels * n))."""
+    x, w = _legendre(n)
+    edges = np.arange(panels)[:, None] + x[None, :]
+    t = (edges.ravel() / panels)[None, :] * np.asarray(length, float)[:, None]
+    wt = np.tile(w, panels)[None, :] / panels * np.asarray(length, float)[:, None]
+    return t, wt
+
+
+# --- parameters ------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class PathMemoryParameters:
+    """The path-memory model's parameters [SI]: mass m, drag D, wave amplitude A, Faraday wavenumber k_F,
+    Faraday period T_F, memory Me, well stiffness kappa, gravity g."""
+
+    m: float
+    D: float
+    A: float
+    k_F: float
+    T_F: float
+    Me: float
+    kappa: float
+    g: float = 9.81
+
+    def __post_init__(self):
+        for n in NAMES:
+            v = finite_real(OPTION[n], getattr(self, n), positive=True, unit=UNITS[n] or None)
+            object.__setattr__(self, n, v)
+        with np.errstate(all="ignore"):
+            vals = [self.T_M, self.beta, self.kappa_M, self.chi]
+        if not all(math.isfinite(v) and v > 0 for v in vals):
+            raise ParameterError(f"{self._given()}: the groups T_M, beta, kappa_M, chi over- or underflow; allowed: "
+                                 "less extreme parameters")
+
+    @classmethod
+    def default(cls, **given) -> "PathMemoryParameters":
+        """The drop of models/path_memory.py (our choice, stated there), with `given` replacing some values."""
+        d = _fn()["defaults"]
+        return cls(**{**{n: d[n] for n in NAMES}, **given})
+
+    @classmethod
+    def calibrated(cls, Me: float, m: float, k_F: float, T_F: float, V_0: float, T_V: float, kappa: float,
+                   g: float = 9.81) -> "PathMemoryParameters":
+        """D and A such that the exact free speed is V_0 and T_V = m/gamma_0 (theory.pathmemory.calibration)."""
+        for n, v in (("memory", Me), ("V_0", V_0), ("T_V", T_V)):
+            finite_real(n, v, positive=True)
+        D, A = (float(v) for v in _fn()["calibration"](m, k_F, T_F, Me, V_0, T_V, g))
+        return cls(m, D, A, k_F, T_F, Me, kappa, g)
+
+    @classmethod
+    def paper_drop(cls, Me: float, Gamma: float | None = None) -> "PathMemoryParameters":
+        """The paper's drop (theory.paper: D = 600 um at the assumed density, lambda_F, T_F) calibrated to
+        V_0 = 10 mm/s and T_V = 0.14 s, in a well of Gamma = 1/(omega T_V) (default the paper's 25.5)."""
+        from rayleigh_walker.theory.paper import printed as P
+        m = P.ASSUMED_DENSITY * math.pi * P.DROP_DIAMETER.si ** 3 / 6
+        G_ = P.GAMMA_EXPERIMENT.value if Gamma is None else finite_real("Gamma", Gamma, positive=True)
+        kappa = m / (G_ * P.T_V.si) ** 2
+        return cls.calibrated(Me, m, 2 * math.pi / P.LAMBDA_F.si, P.T_F.si, P.DROP_SPEED.si, P.T_V.si, kappa)
+
+    def values(self) -> tuple:
+        return tuple(getattr(self, n) for n in NAMES)
+
+    def as_dict(self) -> dict:
+        return dict(zip(NAMES, self.values()))
+
+    def _given(self) -> str:
+        return ", ".join(f"{OPTION[n]}={getattr(self, n):g}" for n in NAMES)
+
+    @property
+    def T_M(self) -> float:
+        return self.T_F * self.Me
+
+    @property
+    def lambda_F(self) -> float:
+        return 2 * math.pi / self.k_F
+
+    @property
+    def groups(self) -> tuple:
+        return tuple(float(v) for v in _fn()["groups"](*self.values()))
+
+    @property
+    def beta(self) -> float:
+        return self.groups[1]
+
+    @property
+    def kappa_M(self) -> float:
+        return self.groups[0]
+
+    @property
+    def chi(self) -> float:
+        return self.groups[2]
+
+    @property
+    def Me_W(self) -> float:
+        return float(_fn()["threshold"](*self.values()))
+
+    @property
+    def walking(self) -> bool:
+        return self.beta > 2
+
+    @property
+    def free_speed(self) -> float:
+        """The exact free-walking speed [m/s] (closed form, derived); 0 below the walking threshold."""
+        if not self.walking:
+            return 0.0
+        return float(_fn()["free_u"](self.beta)) / (self.k_F * self.T_M)
+
+    @property
+    def omega(self) -> float:
+        return math.sqrt(self.kappa / self.m)
+
+    def reduction(self) -> dict:
+        """The Rayleigh reduction's gamma_0, V_0 (cubic truncation), m_a, T_V = (m + m_a)/gamma_0, omega_M."""
+        return dict(zip(("gamma_0", "V_0", "m_a", "T_V", "omega_M"),
+                        (float(v) for v in _fn()["reduction"](*self.values()))))
+
+
+# --- memory integrals on an orbit -------------------------------------------------------------------
+
+def _length_and_panels(Omega, T_M, rate, decay=None, tail=TAIL):
+    """(length, periodic?, panels) of the rule: one period T = 2 pi/Omega, or tail/decay where that is shorter."""
+    Omega = np.atleast_1d(np.asarray(Omega, float))
+    decay = (1.0 / T_M) if decay is None else decay
+    T = 2 * math.pi / Omega
+    cut = tail / decay
+    periodic = T <= cut
+    length = np.where(periodic, T, cut)
+    width = np.minimum(T_M, math.pi / np.maximum(np.asarray(rate, float), 1e-300))
+    panels = int(max(1, np.max(np.ceil(length / width))))
+    return length, periodic, panels
+
+
+def orbit_integrals(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
+    """(F_r [N], I_0 = (1/T_M) integral J_0 e^{-sigma/T_M}) on circles of radius R [m] and frequency Omega
+    [rad/s] (arrays of one shape, broadcast); `tail`: where the lag is cut when the period is longer
+    (relative error e^{-tail})."""
+    R, Omega = np.broadcast_arrays(np.asarray(R, float), np.asarray(Omega, float))
+    shape = R.shape
+    R, Omega = R.ravel(), Omega.ravel()
+    T_M = p.T_M
+    rate = p.k_F * R * Omega + Omega            # the chord's Bessel argument changes at k_F R Omega at most
+    length, periodic, panels = _length_and_panels(Omega, T_M, rate, tail=tail)
+    sig, wt = _composite(length, panels)
+    e = np.exp(-sig / T_M)
+    fr, j0 = _fn()["orbit"](sig, R[:, None], Omega[:, None], *p.values())
+    factor = np.where(periodic, 1.0 / -np.expm1(-length / T_M), 1.0)
+    Fr = np.sum(wt * e * fr, axis=1) * factor
+    I0 = np.sum(wt * e * j0, axis=1) * factor / T_M
+    return Fr.reshape(shape), I0.reshape(shape)
+
+
+def _residuals_of(R, Omega, Fr, I0, p: PathMemoryParameters):
+    """(radial, tangential) residuals from the memory integrals F_r and I_0 at (R, Omega)."""
+    R, Omega = np.asarray(R, float), np.asarray(Omega, float)
+    radial = (p.m * R * Omega**2 + Fr - p.kappa * R) / (p.kappa * R)
+    tangential = (R * Omega) ** 2 * p.D * p.T_F / (p.m * p.g * p.A) - 1 + I0
+    return radial, tangential
+
+
+def residuals(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
+    """(radial, tangential) residuals at (R, Omega), from one evaluation of the memory integrals."""
+    return _residuals_of(R, Omega, *orbit_integrals(R, Omega, p, tail), p)
+
+
+def tangential_residual(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
+    """(R Omega)^2 D T_F/(m g A) - 1 + I_0: zero on an orbit (the derived J_0 form, normalised)."""
+    return residuals(R, Omega, p, tail)[1]
+
+
+def radial_residual(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
+    """(m R Omega^2 + F_r - kappa R)/(kappa R): zero on an orbit."""
+    return residuals(R, Omega, p, tail)[0]
+
+
+def well_stiffness(R, Omega, p: PathMemoryParameters):
+    """kappa = m Omega^2 + F_r/R of the circle (R, Omega): the stiffness for which it is an orbit."""
+    Fr, _ = orbit_integrals(R, Omega, p)
+    return p.m * np.asarray(Omega) ** 2 + Fr / np.asarray(R)
+
+
+# --- orbits ------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Orbit:
+    """A circular orbit [SI] and its stability: `roots` are the zeros of the characteristic function found in
+    the box (rotation root included, at index `rotation`), `rightmost` the rightmost other one (None if none
+    lies in the box), `unstable_count` the zeros with Re > 0 counted by the argument principle."""
+
+    radius: float
+    orbital_frequency: float
+    speed: float
+    stable: bool | None = None
+    roots: tuple = ()
+    rotation: int | None = None
+    rightmost: complex | None = None
+    unstable_count: int | None = None
+    box: tuple = ()
+    residuals: tuple = ()
+
+    def as_json(self) -> dict:
+        out = {"radius": self.radius, "orbital_frequency": self.orbital_frequency, "speed": self.speed,
+               "stable": self.stable,
+               "rightmost_root": None if self.rightmost is None else {"re": self.rightmost.real,
+                                                                      "im": self.rightmost.imag}}
+        return out
+
+
+SCAN_TAIL = 20.0                # the scan only brackets (e^{-20} = 2e-9); Newton polishes at TAIL
+
+
+def _u_roots(R: float, p: PathMemoryParameters, n: int = 120):
+    """Every orbital frequency Omega of the tangential balance at radius R, to the grid's accuracy: the sign
+    changes on a grid in the dimensionless speed u = k_F R Omega T_M in (0, 1.02 sqrt(2 beta)] (u^2 = beta (1 -
+    I_0) <= 2 beta), each located by one secant step between its grid points. Enough to follow the branches;
+    the orbits themselves are polished by `_newton_orbit`."""
+    kT = p.k_F * R * p.T_M
+    u_max = 1.02 * math.sqrt(2 * max(p.beta, 1e-300))
+    u = np.linspace(u_max / n, u_max, n)
+    f = tangential_residual(np.full(n, R), u / kT, p, SCAN_TAIL)
+    i = np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)
+    t = f[i] / (f[i] - f[i + 1])
+    return list((u[i] + t * (u[i + 1] - u[i])) / kT)
+
+
+def max_radius_of(p: PathMemoryParameters, max_radius: float | None = None) -> float:
+    """The largest orbit radius sought [m]: max_radius, checked, or 3 lambda_F."""
+    return 3 * p.lambda_F if max_radius is None else finite_real("max-radius", max_radius, positive=True, unit="m")
+
+
+def _radius_scan(p: PathMemoryParameters, max_radius: float | None, per_wavelength: int):
+    """(r_max, the radius grid, the tangential-balance roots Omega at each radius) shared by `orbits`, `branches`."""
+    r_max = max_radius_of(p, max_radius)
+    n_R = max(40, int(math.ceil(r_max / p.lambda_F * per_wavelength)))
+    Rs = np.linspace(r_max / n_R, r_max, n_R)
+    return r_max, Rs, [_u_roots(float(R), p) for R in Rs]
+
+
+def _newton_orbit(R0: float, W0: float, p: PathMemoryParameters, tol: float = 1e-13):
+    """Polish (R, Omega) on both balances by Newton's method with a finite-difference Jacobian."""
+    x = np.array([R0, W0], float)
+
+    def F(v):
+        rad, tan = residuals(v[0], v[1], p)
+        return np.array([float(tan), float(rad)])
+    f = F(x)
+    for _ in range(30):
+        J = np.empty((2, 2))
+        for j in range(2):
+            h = 1e-7 * x[j]
+            xp, xm = x.copy(), x.copy()
+            xp[j] += h
+            xm[j] -= h
+            J[:, j] = (F(xp) - F(xm)) / (2 * h)
+        step = np.linalg.solve(J, -f)
+        x = x + step
+        f = F(x)
+        if np.all(np.abs(step) <= tol * np.abs(x)):
+            break
+    return float(x[0]), float(x[1]), f
+
+
+def orbits(p: PathMemoryParameters, max_radius: float | None = None, per_wavelength: int = 30,
+           stability: bool = True) -> list[Orbit]:
+    """Every circular orbit with radius <= max_radius (default 3 lambda_F), in ascending radius; with
+    `stability`, each with its characteristic roots (see `stability`)."""
+    r_max, Rs, rows = _radius_scan(p, max_radius, per_wavelength)
+    # the radial residual at every scanned root, once per radius
+    ks = [list(radial_residual(np.full(len(W), R), np.array(W), p, SCAN_TAIL)) if W else [] for R, W in zip(Rs, rows)]
+    found = []
+    # join the roots of neighbouring radii into branches (nearest frequency), and look for the radial sign change
+    for i in range(len(Rs) - 1):
+        a, b = rows[i], rows[i + 1]
+        if not a or not b:
+            continue
+        ka, kb = ks[i], ks[i + 1]
+        for ia, Wa in enumerate(a):
+            jb = int(np.argmin([abs(math.log(Wb / Wa)) for Wb in b]))
+            if abs(math.log(b[jb] / Wa)) > 0.5:
+                continue
+            if ka[ia] == 0 or ka[ia] * kb[jb] < 0:
+                t = ka[ia] / (ka[ia] - kb[jb])
+                R0 = Rs[i] + t * (Rs[i + 1] - Rs[i])
+                W0 = math.exp(math.log(Wa) + t * (math.log(b[jb]) - math.log(Wa)))
+                R, W, res = _newton_orbit(R0, W0, p)
+                if 0 < R <= r_max * (1 + 1e-9) and W > 0 and np.all(np.abs(res) < 1e-9):
+                    found.append((R, W, tuple(float(v) for v in res)))
+    found.sort()
+    unique = []
+    for R, W, res in found:
+        if not unique or abs(R - unique[-1][0]) > 1e-7 * R or abs(W - unique[-1][1]) > 1e-7 * W:
+            unique.append((R, W, res))
+    out = [Orbit(R, W, R * W, residuals=res) for R, W, res in unique]
+    if stability:
+        out = [stability_of(o, p) for o in out]
+    return out
+
+
+# --- the characteristic function ------------------------------------------------------------------
+
+class Characteristic:
+    """det C(lambda) of the co-rotating linearisation about the orbit (R, Omega), vectorised over lambda; with
+    `entire`, times (1 - e^{-(lambda + 1/T_M) T})^2 where the periodic reduction is used (then entire)."""
+
+    def __init__(self, R: float, Omega: float, p: PathMemoryParameters, im_max: float, left: float):
+        self.R, self.W, self.p = R, Omega, p
+        T_M = p.T_M
+        decay = 1.0 / T_M + left               # Re(lambda + 1/T_M) >= decay in the region
+        rate = max(p.k_F * R * Omega + Omega, im_max)
+        length, periodic, panels = _length_and_panels(Omega, T_M, rate, decay)
+        self.L, self.periodic = float(length[0]), bool(periodic[0])
+        sig, wt = _composite(length, panels)
+        self.sig, self.wt = sig[0], wt[0]
+        f = _fn()
+        L0, L1 = f["local"](R, Omega, *p.values())
+        self.L0 = np.array(L0, float).reshape(2, 2)
+        self.L1 = np.array(L1, float).reshape(2, 2)
+        B0, Md = f["kernels"](self.sig, R, Omega, *p.values())
+        B0 = np.array([np.broadcast_to(e, self.sig.shape) for e in B0], float)      # (4, n)
+        self.Md = np.array([np.broadcast_to(e, self.sig.shape) for e in Md], float)   # (4, n)
+        e = np.exp(-self.sig / T_M)
+        fac = 1.0 / -math.expm1(-self.L / T_M) if self.periodic else 1.0
+        self.IB = (B0 @ (self.wt * e) * fac).reshape(2, 2)
+        self.M = self.L0 + self.IB
+
+    def _K(self, lam):
+        z = np.asarray(lam, complex)[..., None] + 1.0 / self.p.T_M
+        E = np.exp(-z * self.sig) * self.wt
+        K = E @ self.Md.T                                          # (..., 4)
+        return K.reshape(K.shape[:-1] + (2, 2)), z[..., 0]
+
+    def matrix(self, lam, entire: bool = False):
+        lam = np.asarray(lam, complex)
+        K, z = self._K(lam)
+        f = -np.expm1(-z * self.L) if self.periodic else np.ones_like(z)
+        I = np.eye(2)
+        base = (lam[..., None, None] ** 2 * I - lam[..., None, None] * self.L1 - self.M)
+        if entire:
+            return f[..., None, None] * base - K
+        return base - K / f[..., None, None]
+
+    def __call__(self, lam, entire: bool = True):
+        C = self.matrix(lam, entire)
+        return C[..., 0, 0] * C[..., 1, 1] - C[..., 0, 1] * C[..., 1, 0]
+
+    def bound(self, left: float) -> float:
+        """B such that every zero with Re lambda >= left has |lambda| <= B: lambda^2 I = lambda L_1 + M + K(lambda)
+        forces |lambda|^2 <= ||L_1|| |lambda| + ||M|| + max ||K||, and ||K(lambda)|| <= sum |w e^{-Re z sigma} M_d|
+        times the periodic factor at the region's left edge."""
+        zl = left + 1.0 / self.p.T_M
+        mag = np.sqrt(np.sum(self.Md**2, axis=0)) * self.wt * np.exp(-zl * self.sig)
+        kmax = float(np.sum(mag)) / (-math.expm1(-zl * self.L) if self.periodic else 1.0)
+        a = np.linalg.norm(self.L1, 2)
+        c = np.linalg.norm(self.M, 2) + kmax
+        return 1.05 * (a + math.sqrt(a * a + 4 * c)) / 2
+
+
+def stability_of(o: Orbit, p: PathMemoryParameters) -> Orbit:
+    """The zeros of the characteristic function of the orbit right of -(1 - ETA)/T_M: counted, located, polished;
+    stable when every zero except the rotation root has Re < 0."""
+    scale = max(o.orbital_frequency, 1.0 / p.T_M)
+    # a narrow box first: if it holds a zero besides the rotation root, the rightmost zero is in it (it holds every
+    # zero with Re >= its left edge), and its |Im| bound is smaller; else the whole region
+    for frac in STAGES:
+        left = -(1 - ETA) / p.T_M * frac
+        pre = Characteristic(o.radius, o.orbital_frequency, p, 1.0, left)
+        B = pre.bound(left)
+        ch = Characteristic(o.radius, o.orbital_frequency, p, B, left)
+        B = max(B, ch.bound(left))
+        roots = [complex(r.real, 0.0) if abs(r.imag) < 1e-10 * scale else r for r in find_zeros(ch, (left, B, -B, B))]
+        if len(roots) > 1:
+            break
+    rot = int(np.argmin(np.abs(roots))) if len(roots) else None
+    if rot is None or abs(roots[rot]) > 1e-7 * scale:
+        raise RuntimeError(f"the rotation root lambda = 0 was not found at R = {o.radius:.6g} m "
+                           f"(nearest zero {roots[rot] if rot is not None else None})")
+    others = [r for i, r in enumerate(roots) if i != rot]
+    # the rightmost; of a conjugate pair (the system is real), the member with Im >= 0
+    rightmost = max(others, key=lambda r: r.real) if others else None
+    if rightmost is not None and rightmost.imag < 0:
+        rightmost = rightmost.conjugate()
+    unstable = _count(ch, (1e-9 * scale, B, -B, B))
+    stable = all(r.real < 0 for r in others)
+    if stable != (unstable == 0):
+        raise RuntimeError(f"stability at R = {o.radius:.6g} m undecided: {unstable} zeros counted in Re > 0, the "
+                           f"polished ones say {'stable' if stable else 'unstable'}")
+    return replace(o, stable=stable, roots=tuple(roots), rotation=rot, rightmost=rightmost, unstable_count=unstable,
+                   box=(left, B, -B, B))
+
+
+def _count(f, box) -> int:
+    from rayleigh_walker.numerics.methods.argument import ArgumentPrincipleError, count_zeros
+    a, b, c, d = box
+    L = getattr(f, "L", 1.0)
+    for shift in (0.0, 1e-3, -2e-3, 5e-3):
+        bx = (a + shift * (b - a) * (a != 0), b, c * (1 + shift), d * (1 + shift))
+        try:
+            return count_zeros(f, bx, n_initial=64, max_spacing=0.3 / max(L, 1e-300), vectorised=True).count
+        except ArgumentPrincipleError:
+            continue
+    raise RuntimeError(f"the argument principle could not count the zeros in {box}")
+
+
+def find_zeros(f, box, depth: int = 0) -> list:
+    """Every zero of f in the box: count (argument principle); bisect the longer side until a box holds one,
+    then Newton (scipy.optimize.newton, secant) from its centre; zeros that Newton takes out of their box are
+    found again by bisecting further."""
+    from scipy.optimize import newton
+    n = _count(f, box)
+    if n == 0:
+        return []
+    a, b, c, d = box
+    if n == 1 or depth > 40:
+        z0 = complex((a + b) / 2, (c + d) / 2)
+        try:
+            z = complex(newton(lambda zz: complex(f(zz)), z0, x1=z0 + 1e-3 * complex(b - a, d - c), tol=1e-14 *
+                               max(1.0, abs(z0)), maxiter=200))
+        except (RuntimeError, OverflowError, ZeroDivisionError):
+            z = None
+        inside = z is not None and a - 1e-9 * (b - a) <= z.real <= b + 1e-9 * (b - a) and \
+            c - 1e-9 * (d - c) <= z.imag <= d + 1e-9 * (d - c)
+        # the secant stops on a small step, which is not yet a zero: check the residual against f at the centre
+        if inside and n == 1 and abs(complex(f(z))) <= 1e-9 * abs(complex(f(z0))):
+            return [z]
+        if depth > 40:
+            raise RuntimeError(f"zeros in {box} not resolved ({n} counted)")
+    # split a little off the middle: the middle of a box symmetric about the real axis is the real axis,
+    # where the real zeros are
+    if (b - a) >= (d - c):
+        mid = a + SPLIT * (b - a)
+        halves = ((a, mid, c, d), (mid, b, c, d))
+    else:
+        mid = c + SPLIT * (d - c)
+        halves = ((a, b, c, mid), (a, b, mid, d))
+    return find_zeros(f, halves[0], depth + 1) + find_zeros(f, halves[1], depth + 1)
+
+
+# --- the integro-differential equation in time ----------------------------------------------------
+
+@dataclass(frozen=True)
+class Trajectory:
+    """t [s], states (4, n) = (x, y, v_x, v_y) [m, m/s] on the step grid; the step, the memory cut and its
+    bound on the dropped tail of the memory force [N/kg]."""
+
+    t: np.ndarray
+    states: np.ndarray
+    step: float
+    cut: float
+    tail_bound: float
+    history_quadrature: str = "composite Simpson on the step grid (order 4), 2-point Gauss on the last partial step"
+
+    @property
+    def r(self) -> np.ndarray:
+        return np.hypot(self.states[0], self.states[1])
+
+
+def default_step(p: PathMemoryParameters, period: float | None = None) -> float:
+    """h = min(T_M/20, m/(4 D), period/200): resolves the memory time, the drag time m/D (RK4 is stable for
+    h D/m < 2.78) and the orbit."""
+    h = min(p.T_M / 20, p.m / (4 * p.D))
+    return min(h, period / 200) if period else h
+
+
+def integrate(p: PathMemoryParameters, history, t_max: float, step: float | None = None, tail: float = TAIL,
+              every: int = 1) -> Trajectory:
+    """x'' = -(D v + kappa x)/m + integral_0^oo b(x(t) - x(t - sigma)) e^{-sigma/T_M} d sigma from t = 0 to t_max,
+    after the history `history(t) -> (x, y, v_x, v_y)` (t <= 0, vectorised over t).
+
+    Classical RK4 at a fixed step h on the memory force, whose lag integral is cut at tail T_M: the dropped
+    part is at most e^{-tail} T_M max|b| (max|J_1| = 0.582), returned as `tail_bound`. The history quadrature is
+    of order 4 (see Trajectory), so the scheme is of order 4 in h. `every`: keep every n-th step.
+
+    Why hand-written: scipy's solve_ivp integrates ODEs; here the right-hand side needs the whole past path
+    (a distributed delay with a nonlinear kernel, not reducible to auxiliary ODEs), and scipy has no solver
+    for integro-differential equations."""
+    h = default_step(p) if step is None else finite_real("step", step, positive=True, unit="s")
+    t_max = finite_real("t_max", t_max, positive=True, unit="s")
+    T_M = p.T_M
+    N = int(math.ceil(tail * T_M / h))
+    N += N % 2                                       # Simpson needs an even number of intervals
+    n_steps = int(math.ceil(t_max / h))
+    kernel = _fn()["memory"]
+    vals = p.values()
+    th = -h * np.arange(N + 1)[::-1]                 # history grid t = -N h ... 0
+    hist = np.asarray(history(th), float)
+    X = np.empty((N + 1 + n_steps, 2))
+    Vv = np.empty_like(X)
+    X[:N + 1], Vv[:N + 1] = hist[:2].T, hist[2:].T
+    simpson = np.ones(N + 1)
+    simpson[1:-1:2], simpson[2:-1:2] = 4.0, 2.0
+    simpson *= h / 3
+    jj = np.arange(N + 1)
+    g2 = np.array([0.5 - 0.5 / math.sqrt(3), 0.5 + 0.5 / math.sqrt(3)])
+
+    def memory(n, c, xs, vs):
+        """The memory force at t_n + c h for the stage position xs (and velocity vs)."""
+        sig = c * h + jj * h
+        past = X[n - jj]
+        d = xs[None, :] - past
+        rho = np.hypot(d[:, 0], d[:, 1])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            bx, by = kernel(d[:, 0], d[:, 1], *vals)
+        ok = rho > 1e-300                                # b(0) = 0: the removable singularity at d = 0
+        w = simpson * np.exp(-sig / T_M) * ok
+        F = np.array([np.sum(w * np.where(ok, bx, 0.0)), np.sum(w * np.where(ok, by, 0.0))])
+        if c > 0:                                        # the lags (0, c h): between t_n and the stage
+            x0, v0 = X[n], Vv[n]
+            tau = c * h
+            for gs in g2:
+                s = tau * (1 - gs)                       # time after t_n of the point a lag tau*gs ago
+                q = s / tau
+                h00, h10, h01, h11 = 2 * q**3 - 3 * q**2 + 1, q**3 - 2 * q**2 + q, -2 * q**3 + 3 * q**2, q**3 - q**2
+                xp = h00 * x0 + h10 * tau * v0 + h01 * xs + h11 * tau * vs
+                dd = xs - xp
+                if np.hypot(*dd) > 1e-300:
+                    b = kernel(np.array([dd[0]]), np.array([dd[1]]), *vals)
+                    F += 0.5 * tau * math.exp(-tau * gs / T_M) * np.array([float(b[0][0]), float(b[1][0])])
+        return F
+
+    def accel(x, v, F):
+        return -(p.D * v + p.kappa * x) / p.m + F
+
+    for k in range(n_steps):
+        n = N + k
+        x0, v0 = X[n], Vv[n]
+        a1 = accel(x0, v0, memory(n, 0.0, x0, v0))
+        x2, v2 = x0 + h / 2 * v0, v0 + h / 2 * a1
+        a2 = accel(x2, v2, memory(n, 0.5, x2, v2))
+        x3, v3 = x0 + h / 2 * v2, v0 + h / 2 * a2
+        a3 = accel(x3, v3, memory(n, 0.5, x3, v3))
+        x4, v4 = x0 + h * v3, v0 + h * a3
+        a4 = accel(x4, v4, memory(n, 1.0, x4, v4))
+        X[n + 1] = x0 + h / 6 * (v0 + 2 * v2 + 2 * v3 + v4)
+        Vv[n + 1] = v0 + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        if not (np.all(np.isfinite(X[n + 1])) and np.all(np.isfinite(Vv[n + 1]))):
+            raise RuntimeError(f"the integration diverged at t = {(k + 1) * h:.6g} s (step {h:.3g} s)")
+    sel = slice(N, None, every)
+    t = h * np.arange(n_steps + 1)[::every]
+    states = np.vstack([X[sel].T, Vv[sel].T])
+    bound = math.exp(-tail) * T_M * 0.5819 * p.g * p.A * p.k_F / p.T_F
+    return Trajectory(t, states, h, tail * T_M, bound)
+
+
+def on_orbit(o: Orbit, radial_kick: float = 0.0):
+    """The history of the orbit (counter-clockwise, at angle 0 at t = 0) for `integrate`; `radial_kick`
+    (relative) moves the drop outward at t = 0 only."""
+    R, W = o.radius, o.orbital_frequency
+
+    def history(t):
+        t = np.asarray(t, float)
+        x, y = R * np.cos(W * t), R * np.sin(W * t)
+        vx, vy = -R * W * np.sin(W * t), R * W * np.cos(W * t)
+        out = np.array([x, y, vx, vy])
+        if radial_kick:
+            last = t == 0
+            out[0] = np.where(last, x * (1 + radial_kick), x)
+            out[1] = np.where(last, y * (1 + radial_kick), y)
+        return out
+    return history
+
+
+def measured_rate(traj: Trajectory, o: Orbit, skip_periods: float = 1.0):
+    """The dominant exponent of r(t) - R after `skip_periods` orbital periods, by the matrix pencil
+    (numerics.spectral): (rate = Re lambda [1/s], |Im lambda| [rad/s]) of the fastest-growing (or slowest-
+    decaying) tone among those with at least 1% of the largest amplitude. A constant offset (the
+    integrator's own orbit differs from the derived one by its error, O(h^4)) is not a tone of the
+    perturbation and is left out."""
+    from rayleigh_walker.numerics.methods.spectral import estimate_tones
+    T = 2 * math.pi / o.orbital_frequency
+    i0 = int(np.searchsorted(traj.t, skip_periods * T))
+    t, dr = traj.t[i0:], traj.r[i0:] - o.radius
+    tones = [tn for tn in estimate_tones(t, dr / o.radius, max_samples=1500)
+             if not (tn.frequency == 0 and abs(tn.decay) < 1e-3 * o.orbital_frequency)]
+    if not tones:
+        raise RuntimeError("no tone in r(t) - R")
+    top = max(tn.amplitude for tn in tones)
+    best = min((tn for tn in tones if tn.amplitude >= 0.01 * top), key=lambda tn: tn.decay)
+    return -best.decay, best.frequency
+
+
+# --- sweeps ----------------------------------------------------------------------------------------
+
+def branches(p: PathMemoryParameters, max_radius: float | None = None, per_wavelength: int = 30):
+    """The solutions (R, Omega) of the tangential balance on the radius grid, joined into branches, each an
+    array of rows (R [m], Omega [rad/s], kappa [N/m]): kappa = m Omega^2 + F_r/R is the stiffness for which
+    the circle is an orbit. Every orbit of any kappa lies on them."""
+    _, Rs, rows = _radius_scan(p, max_radius, per_wavelength)
+    open_, done = [], []
+    for R, Ws in zip(Rs, rows):
+        nxt = []
+        used = set()
+        for br in open_:
+            W_last = br[-1][1]
+            cand = [(abs(math.log(W / W_last)), j) for j, W in enumerate(Ws) if j not in used]
+            if cand and min(cand)[0] < 0.5:
+                j = min(cand)[1]
+                used.add(j)
+                br.append((R, Ws[j]))
+                nxt.append(br)
+            else:
+                done.append(br)
+        for j, W in enumerate(Ws):
+            if j not in used:
+                nxt.append([(R, W)])
+        open_ = nxt
+    done += open_
+    out = []
+    for br in done:
+        a = np.array(br, float)
+        kap = well_stiffness(a[:, 0], a[:, 1], p)
+        out.append(np.column_stack([a, kap]))
+    return out
+
+
+def _map_one(args):
+    """One memory of `orbit_map`: the branches, and stability at `points` radii along each."""
+    p, max_radius, points = args
+    out = []
+    for br in branches(p, max_radius):
+        idx = np.unique(np.linspace(0, len(br) - 1, max(2, min(points, len(br)))).round().astype(int))
+        stab = []
+        for i in idx:
+            R, W, kap = br[i]
+            q = replace(p, kappa=float(kap))
+            try:
+                R2, W2, res = _newton_orbit(R, W, q)
+                o = stability_of(Orbit(R2, W2, R2 * W2), q)
+                stab.append((R2, W2, float(kap), bool(o.stable),
+                             float("nan") if o.rightmost is None else o.rightmost.real))
+            except (RuntimeError, np.linalg.LinAlgError):
+                continue
+        out.append({"branch": br, "stability": np.array(stab, float).reshape(-1, 5)})
+    return out
+
+
+def orbit_map(memories, p: PathMemoryParameters | None = None, max_radius: float | None = None, points: int = 16,
+              progress=None, executor=DEFAULT):
+    """For each memory Me of `memories`: the branches of circular orbits of the drop p (default the stated one)
+    up to max_radius, with kappa along them, and the stability at `points` radii of each branch (rows R,
+    Omega, kappa, stable, Re of the rightmost root). executor: where the memories run (numerics.parallel:
+    DEFAULT, a local pool or what the CLI set; None, serial; or a Dask cluster's executor)."""
+    from rayleigh_walker.numerics.methods.parallel import map_tasks
+    base = PathMemoryParameters.default() if p is None else p
+    items = [(replace(base, Me=float(finite_real("memory", Me, positive=True))), max_radius, int(points))
+             for Me in memories]
+    return dict(zip((float(Me) for Me in memories), map_tasks(_map_one, items, executor, progress)))
+
+
+@dataclass(frozen=True)
+class PathPoint:
+    """One memory of the calibrated path (`calibrated_path`): the path-memory orbit and its stability, the
+    prefactor exact and from the series, and the Rayleigh reduction's orbit, rate and tone beside it."""
+
+    Me: float
+    u: float                  # k_F V_0 T_M
+    eps: float                # Omega T_M = memory length over the orbit radius
+    memory_over_radius: float  # S_M/R = Me V_0 T_F/R (the paper's criterion)
+    radius: float
+    orbital_frequency: float
+    a: float                  # R omega/V_0, exact
+    a_series: float           # sqrt(1 + (m_a/m) rho_0(u)): the radial term
+    a_series2: float          # with the eps^2 terms
+    stable: bool
+    rate: float               # -Re of the rightmost root other than the rotation [1/s]
+    tone: float               # 1 + Im/Omega of it (units of Omega)
+    radius_rayleigh: float    # V_0/omega_M
+    rate_rayleigh: float
+    tone_rayleigh: float
+    residual_quad: float = float("nan")   # the balances at the orbit by scipy quad (independent check)
+
+    def as_json(self) -> dict:
+        return {k: (bool(v) if isinstance(v, (bool, np.bool_)) else float(v)) for k, v in self.__dict__.items()}
+
+
+def _rayleigh_roots(p: PathMemoryParameters):
+    """The Rayleigh reduction (m + m_a, gamma_0, exact V_0) in its orbit's frame: omega_M times the roots of
+    lambda^3 + 2 Gamma_M lambda^2 + 4 lambda + 4 Gamma_M, Gamma_M = 1/(omega_M T_V,M) (the paper's model, whose
+    Eq. (2) the reduction is with omega -> omega_M, T_V -> (m + m_a)/gamma_0: path-memory-low-memory)."""
+    red = p.reduction()
+    w, Tv = red["omega_M"], red["T_V"]
+    coeffs, _ = G.paper_cubic()
+    lam = np.roots(np.array(coeffs(1 / (w * Tv)), float)) * w
+    return w, lam
+
+
+def calibrated_path(memories, Gamma: float | None = None, stability: bool = True, check: bool = False):
+    """The paper's drop calibrated at each Me (PathMemoryParameters.paper_drop): the orbit continued from the
+    lowest memory (Newton from the series radius, then from the previous orbit), in ascending Me."""
+    out = []
+    prev = None
+    f = _fn()
+    for Me in sorted(float(m) for m in memories):
+        p = PathMemoryParameters.paper_drop(Me, Gamma)
+        V0 = p.free_speed
+        red = p.reduction()
+        u = p.k_F * p.T_M * V0
+        rho0, rho2, du = (float(v) for v in f["prefactor"](u, p.beta))
+        a0 = math.sqrt(1 + red["m_a"] / p.m * rho0)
+        R0, W0 = (a0 * V0 / p.omega, p.omega / a0) if prev is None else prev
+        R, W, res = _newton_orbit(R0, W0, p)
+        if not np.all(np.abs(res) < 1e-9):
+            raise RuntimeError(f"Me = {Me:g}: the continued orbit did not converge (residuals {res})")
+        prev = (R, W)
+        eps = W * p.T_M
+        a2 = math.sqrt(1 + red["m_a"] / p.m * (rho0 + rho2 * eps**2)) * (1 + du / u * eps**2)
+        wM, lamR = _rayleigh_roots(p)
+        slowR = max(lamR, key=lambda z: z.real)
+        rate, tone, stable = float("nan"), float("nan"), None
+        if stability:
+            o = stability_of(Orbit(R, W, R * W), p)
+            stable = o.stable
+            if o.rightmost is not None:
+                rate, tone = -o.rightmost.real, 1 + abs(o.rightmost.imag) / W
+        chk = quad_residual(R, W, p) if check else float("nan")
+        out.append(PathPoint(Me, u, eps, Me * V0 * p.T_F / R, R, W, R * p.omega / V0, a0, a2, stable, rate, tone,
+                             V0 / wM, -slowR.real, 1 + abs(slowR.imag) / wM, chk))
+    return out
+
+
+def quad_straight_balance(p: PathMemoryParameters, V: float) -> float:
+    """(m g A k_F/T_F) integral J_1(k_F V s) e^{-s/T_M} ds - D V [N]: the straight-walking balance with the memory
+    integral by scipy.integrate.quad (independent of the closed form; zero at the free speed)."""
+    from scipy.integrate import quad
+    from scipy.special import j1
+    C = p.m * p.g * p.A * p.k_F / p.T_F
+    f = quad(lambda s: j1(p.k_F * V * s) * math.exp(-s / p.T_M), 0, 60 * p.T_M, limit=400, epsabs=0, epsrel=1e-13)[0]
+    return C * f - p.D * V
+
+
+def quad_free_speed(p: PathMemoryParameters) -> float:
+    """The free speed [m/s] by scipy brentq on `quad_straight_balance`, bracketed by u = k_F T_M V <= sqrt(2 beta)
+    (the reference for the closed form `PathMemoryParameters.free_speed`; the drop must walk)."""
+    from scipy.optimize import brentq
+    top = 2 * math.sqrt(2 * p.beta) / (p.k_F * p.T_M)
+    return brentq(lambda V: quad_straight_balance(p, V), 1e-6 * top, top, xtol=1e-16, rtol=1e-14)
+
+
+def quad_residual(R: float, Omega: float, p: PathMemoryParameters) -> float:
+    """max |balance| / scale at (R, Omega) with the memory integrals by scipy.integrate.quad period by period
+    (independent of the composite rule)."""
+    return max(abs(v) for v in quad_balances(R, Omega, p))
+
+
+def quad_balances(R: float, Omega: float, p: PathMemoryParameters, epsrel: float = 1e-12,
+                  which: str = "both") -> tuple:
+    """(radial, tangential) residuals as `radial_residual`, `tangential_residual`, with the memory integrals by
+    scipy.integrate.quad period by period (the plain reference of benchmarks/bench_pathmemory.py). which:
+    "radial" or "tangential" integrates only the one that balance needs (the other is returned as nan)."""
+    if which not in ("both", "radial", "tangential"):
+        raise ValueError(f"which={which!r}: allowed: 'both', 'radial', 'tangential'")
+    from scipy.integrate import quad
+    from scipy.special import j0, j1
+    T_M, T = p.T_M, 2 * math.pi / Omega
+    C = p.m * p.g * p.A * p.k_F / p.T_F
+
+    def periodwise(f):
+        total, k = 0.0, 0
+        while True:
+            v = quad(f, k * T, (k + 1) * T, limit=200, epsabs=0, epsrel=epsrel)[0]
+            total += v
+            k += 1
+            if math.exp(-k * T / T_M) < 1e-17 or k > 2000:
+                return total
+    nan = float("nan")
+    Fr = nan if which == "tangential" else periodwise(
+        lambda s: C * j1(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.sin(Omega * s / 2) * math.exp(-s / T_M))
+    I0 = nan if which == "radial" else periodwise(
+        lambda s: j0(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.exp(-s / T_M)) / T_M
+    rad, tan = _residuals_of(R, Omega, Fr, I0, p)
+    return float(rad), float(tan)

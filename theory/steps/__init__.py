@@ -1,0 +1,11 @@
+"""The pipeline steps, one per module, each a function of a `PlanarModel`:
+
+symmetry (1), circular (2), linearize (3), corotating (4), hill (5), roots (6), tones (7), energy (8).
+
+A step never asks which model it has: a model it cannot handle raises, naming the term. A step that owns
+generated code gives its recipe (a function of the model returning what to lambdify); theory.compiled runs
+the recipe through the one cache.
+
+May import: theory.machinery, theory.models.planar and this folder; never theory.paper, theory.models'
+built-ins, theory.compiled or anything outside theory/.
+"""
