@@ -16,7 +16,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from rayleigh_walker.derivations.cli import main as cli
-from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.methods import monodromy as generic
+from rayleigh_walker.numerics.studies import floquet as mono
 
 GRID = np.logspace(-2, 3, 64)
 
@@ -27,7 +28,7 @@ def plain(g):
                     method="DOP853", rtol=1e-12, atol=1e-14)
     w = np.linalg.eigvals(res.y[:, -1].reshape(4, 4)).astype(complex)
     with np.errstate(divide="ignore"):
-        mult = mono.Multipliers(np.log(np.abs(w)), mono._arg(w))
+        mult = mono.Multipliers(np.log(np.abs(w)), generic._arg(w))
     ex = mono.exact(g)
     idx = mono.match_modes(mult, ex)
     mus = mult.exponents()

@@ -51,7 +51,7 @@ def roots():
         o = N.one_bounce_orbit(p)
         dt = time.perf_counter() - t0
         R, W, _ = N.orbit_values(*p.values())
-        f0, f1 = ob.linear_matrices()
+        f0, f1 = N.one_bounce_model().corotating(1, "numpy")
         A0 = np.array(f0(R, W, *p.values()), dtype=float)
         A1 = np.array(f1(R, W, *p.values()), dtype=float)
         dbl = rightmost_roots(A0, A1, p.T_F, count=5, N=64).roots

@@ -15,7 +15,7 @@ import os
 import time
 import numpy as np
 
-from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.studies import floquet as mono
 from rayleigh_walker.numerics.methods import parallel
 from rayleigh_walker.numerics.studies import transients as T
 

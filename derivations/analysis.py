@@ -139,10 +139,7 @@ def _verdict(st: ST.Stability) -> str:
 
 
 def compile_model(model) -> C.CompiledModel:
-    """A PlanarModel as a compiled model: the built-in ones through the cache, any other object in-process."""
-    from rayleigh_walker.theory.models import BUILTIN, get
-    if model.name in BUILTIN and get(model.name) is model:
-        return C.builtin(model.name)
+    """A PlanarModel as a compiled model, through the cache, keyed by its content (theory.compiled.of_model)."""
     return C.of_model(model)
 
 

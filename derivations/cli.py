@@ -433,7 +433,7 @@ def cmd_reproduce(args) -> int:
 
 
 def cmd_floquet(args) -> int:
-    from rayleigh_walker.numerics.methods import monodromy as mono
+    from rayleigh_walker.numerics.studies import floquet as mono
     from rayleigh_walker.theory.machinery.validation import ParameterError
     if args.method == "monodromy":
         lo, hi = GAMMA_MONODROMY
@@ -469,7 +469,7 @@ def _check_ode_args(args):
 
 
 def _integrate(args, t_eval=None):
-    from rayleigh_walker.numerics.methods import ode
+    from rayleigh_walker.numerics.studies import rayleigh as ode
     _check_ode_args(args)
     x, y, vx, vy = args.initial
     return ode.integrate(args.gamma, (x, vx, y, vy), args.t_max, t_eval=t_eval, rtol=args.rtol,
@@ -552,15 +552,18 @@ def cmd_orbit(args) -> int:
         if getattr(args, dest) is not None and args.model not in models:
             raise ParameterError(f"{opt}={getattr(args, dest):g}: not a parameter of --model {args.model}; allowed "
                                  f"with --model {' or '.join(models)}")
-    if args.model == "path-memory":
-        return _orbit_path_memory(args)
+    return ORBIT_STUDIES[args.model](args)
+
+
+def _orbit_walker(args) -> int:
+    """The orbit of the one-bounce model or of its Rayleigh twin (numerics.studies.onebounce), SI options."""
     from rayleigh_walker.numerics.studies import onebounce as N
     names = {opt[2:].replace("-", "_"): field for field, opt, _ in N.FIELDS}       # argparse dest -> field
     base = N.WalkerParameters.paper().as_dict()
     given = {names[k]: getattr(args, k) for k in names if getattr(args, k) is not None}
     p = N.WalkerParameters(**{**base, **given})
     o = N.orbit(p, args.model)
-    free = p.V_free if args.model == "one-bounce" else p.V_0
+    free = N.free_speed(p, args.model)
     if args.json:
         print(json.dumps({"free_speed": free, "orbits": [o.as_json()]}, indent=2))
         return 0
@@ -592,6 +595,10 @@ def _orbit_path_memory(args) -> int:
         print(f"  R = {o.radius:.6g} m ({o.radius / p.lambda_F:.4f} lambda_F), Omega = {o.orbital_frequency:.6g} rad/s, "
               f"speed = {o.speed:.6g} m/s, {'stable' if o.stable else 'UNSTABLE'}; rightmost root {rm}")
     return 0
+
+
+#: the study behind each model of the orbit shortcut (SI options; `analyze` is the one pipeline)
+ORBIT_STUDIES = {"rayleigh": _orbit_walker, "one-bounce": _orbit_walker, "path-memory": _orbit_path_memory}
 
 
 @contextmanager

@@ -72,7 +72,7 @@ def test_rotating_bath_senses_differ_and_each_orbit_survives_an_ode_run():
 
 
 def test_the_papers_model_through_analyze_has_the_exact_floquet_exponents():
-    from rayleigh_walker.numerics.methods import monodromy as mono
+    from rayleigh_walker.numerics.studies import floquet as mono
     res = analyze(models.get("rayleigh"), Gamma=25.5)
     ex = mono.exact(25.5)
     for o in res.orbits:

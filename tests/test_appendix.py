@@ -4,6 +4,7 @@ import scipy.special
 import sympy as sp
 
 from rayleigh_walker.derivations.ledger.foundation import exact_speed_brentq, wave_force_gradient_error
+from rayleigh_walker.numerics.studies import onebounce as nob
 from rayleigh_walker.theory.paper import printed as paper, propulsion
 from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.machinery.dimensions import is_consistent
@@ -57,16 +58,16 @@ def test_exact_free_speed_against_brentq_and_truncation_error(z0):
     kF, TF, Ch0 = 2 * np.pi / paper.LAMBDA_F.si, paper.T_F.si, 2e-6
     V = z0 / (kF * TF)
     mu0 = Ch0 * kF * scipy.special.j1(z0) / V
-    v_exact = propulsion.exact_free_speed(Ch0, 1.0, kF, TF, mu0)
+    v_exact = nob.exact_free_speed(Ch0, 1.0, kF, TF, mu0)
     assert v_exact == pytest.approx(V, rel=1e-10)
     assert v_exact == pytest.approx(exact_speed_brentq(Ch0, kF, TF, mu0), rel=1e-10)
     err = sp.lambdify(S.z, propulsion.truncation_error()[0], modules="mpmath")
-    v_tr = propulsion.truncated_free_speed(Ch0, 1.0, kF, TF, mu0)
+    v_tr = nob.truncated_free_speed(Ch0, 1.0, kF, TF, mu0)
     assert v_tr / v_exact - 1 == pytest.approx(float(err(z0)), rel=1e-8, abs=1e-14)
 
 
 def test_no_walking_state_is_refused():
     with pytest.raises(ParameterError, match="mu_0"):
-        propulsion.exact_free_speed(1e-6, 1.0, 1322.0, 0.025, 1.0)
+        nob.exact_free_speed(1e-6, 1.0, 1322.0, 0.025, 1.0)
     with pytest.raises(ParameterError, match="C="):
-        propulsion.exact_free_speed(float("nan"), 1.0, 1322.0, 0.025, 1.0)
+        nob.exact_free_speed(float("nan"), 1.0, 1322.0, 0.025, 1.0)

@@ -147,8 +147,8 @@ def test_a_corrupt_entry_is_rebuilt(cache, damage):
 
 def test_concurrent_writers_leave_whole_entries(cache):
     """Several processes building the same recipe at once: every entry on disk is whole (atomic renames)."""
-    code = ("import sys; from rayleigh_walker.theory import generated as G; G.paper_exponents('numpy'); "
-            "G.paper_matrix(); G.model_rhs('rayleigh', 'numpy')")
+    code = ("import sys; from rayleigh_walker.theory import compiled; cm = compiled.builtin('rayleigh'); "
+            "cm.exponents('numpy'); cm.inertial(1); cm.rhs('numpy')")
     env = {**os.environ, "XDG_CACHE_HOME": str(cache.parents[1])}
     env.pop("RAYLEIGH_WALKER_NO_CACHE", None)
     procs = [subprocess.Popen([sys.executable, "-c", code], env=env) for _ in range(4)]

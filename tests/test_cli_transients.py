@@ -104,7 +104,7 @@ def test_exact_exponents_and_tones_keep_their_digits_at_extreme_gamma(g):
     """The Cardano forms cancel ~2 |log10 Gamma| digits; mpmath precision is sized to Gamma, so the
     slow pair decays at 1/(2 Gamma) (large) or Gamma/2 (small), the leading terms of the series."""
     from rayleigh_walker.numerics.studies import identify
-    from rayleigh_walker.numerics.methods.monodromy import exact
+    from rayleigh_walker.numerics.studies.floquet import exact
     asy = roots.asymptotics(PM)["large" if g > 1 else "small"]["slow+"]
     import sympy as sp
     lead = float(sp.re(sp.N(asy.subs(S.Gamma, sp.Float(g, 60)), 40)))

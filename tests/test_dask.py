@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.studies import floquet as mono
 from rayleigh_walker.numerics.methods import parallel
 from rayleigh_walker.numerics.studies import transients as T
 from test_parallel import GAMMAS, _die_once, _same_sweep

@@ -5,7 +5,7 @@ import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 from rayleigh_walker.derivations.ledger.stability import jacobian_error, linear_vs_nonlinear, numeric_gamma_m
-from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.studies import floquet as mono
 from rayleigh_walker.theory.steps import hill, linearize, roots
 from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.models import get as get_model

@@ -28,6 +28,7 @@ from corotating_fd import central_jacobian, match, rotating_field, rotating_spec
 from rayleigh_walker.numerics.studies import onebounce as nob
 from rayleigh_walker.numerics.methods.delay import integrate_dde
 from rayleigh_walker.numerics.studies.transients import convergence_fit
+from rayleigh_walker.theory import paper_code
 from rayleigh_walker.theory.paper import onebounce as ob
 from rayleigh_walker.theory.paper import printed as paper
 from rayleigh_walker.theory.machinery import symbols as S
@@ -206,7 +207,7 @@ def test_orbit_satisfies_radial_and_tangential_balance_with_scipy_bessel():
 
 @pytest.mark.parametrize("nu_val,epss", [(0.3, (0.2, 0.1, 0.05)), (2.0, (0.4, 0.2, 0.1))])
 def test_prefactor_series_error_shrinks_like_eps_to_the_sixth(nu_val, epss):
-    series = ob.prefactor_function()
+    series = paper_code.onebounce_prefactor()
     errs = []
     for eps in epss:         # the error stays far above rounding (>= 1e-13)
         # m = T_F = k_F = 1: mu_0 = nu, kappa = eps^2 (omega = eps); Ch_0 = 4 nu gives gamma_0 = nu > 0
@@ -277,7 +278,7 @@ def test_paper_parameters_reproduce_gamma_and_the_papers_inputs():
 def test_linear_matrices_match_finite_differences_of_rotating_frame_delay_equation(eps):
     p = path(eps)
     R, W, _ = nob.orbit_values(*p.values())
-    f0, f1 = ob.linear_matrices()
+    f0, f1 = nob.one_bounce_model().corotating(1, "numpy")
     A0 = np.array(f0(R, W, *p.values()), dtype=float)
     A1 = np.array(f1(R, W, *p.values()), dtype=float)
     g = rotating_field(lab_acceleration(p), W, p.T_F)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rayleigh_walker.numerics.methods import monodromy as mono
+from rayleigh_walker.numerics.studies import floquet as mono
 from rayleigh_walker.numerics.methods import parallel
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -37,7 +37,7 @@ def test_rotating_frame_equation_is_eq3_seen_from_the_rotating_frame():
     """Independent of the derivation: pick numbers for w, w', w'' (wb their conjugates) and a time t, build
     z = e^{it}(1 + w) and its derivatives by hand, evaluate Eq. (3) with its generated right-hand side, and
     compare (residual_x + i residual_y) e^{-it} with the derived rotating-frame row."""
-    from rayleigh_walker.numerics.methods.ode import paper_rhs
+    from rayleigh_walker.numerics.studies.rayleigh import paper_rhs
     d = tones.derive(PM)["rotating-frame"]
     assert not d.equation.rhs.has(sp.Symbol("tau", real=True))
     _, (res_w, _) = tones.rotating_frame(PM)
@@ -158,7 +158,7 @@ def test_paper_higher_tones_differ_from_the_derived_family_at_gamma_25_5():
     near = pc["nearest"]
     assert near[0]["combination"] == (0, 0, 2, 0) and near[1]["combination"] == (0, 0, 3, 0)
     # independent twin: omega from the numerical monodromy (Im mu_slow+ = omega - 1, wrapped into (-1, 1])
-    from rayleigh_walker.numerics.methods.monodromy import monodromy
+    from rayleigh_walker.numerics.studies.floquet import monodromy
     omega = 1 + monodromy(G).exponents["slow+"].imag
     for n in (2, 3):
         assert pc["families"][n] == pytest.approx(1 + n * omega, rel=1e-10)

@@ -1,20 +1,29 @@
-"""A model compiled for its numbers: every step's result as generated code and data, cached.
+"""A model compiled for its numbers: every step's generated code, through the one cache (machinery.codegen).
 
-`compiled(key, load)` returns a `CompiledModel`: the symbolic steps' results (the equations as label,
-paper reference, LaTeX, srepr and the rendered steps; chirality; notes) as data, and, for each sense of
-rotation, the generated callables the numerics need:
+Every generated callable of any step, for any model, goes through `CompiledModel.recipe(step, ...)`: the
+recipe's name is the model's content key, the step and its options, and codegen adds the toolkit version.
+The recipe itself (what to lambdify) belongs to the step that owns the expressions; this module only names
+it and calls it, inside the builder, when the cache misses. The paper's model goes through the same path as
+every other model; nothing here asks which model it has.
+
+Keys: a built-in model by the SHA-256 of its file ('builtin:<digest>'), a user's model file by the SHA-256 of
+its content ('file:<digest>'), a PlanarModel object by the SHA-256 of its fingerprint ('object:<digest>',
+PlanarModel.fingerprint). A model seen before needs neither SymPy nor its file to be executed again.
+
+The analysis step (`payload`) holds the symbolic steps' results (the equations as label, paper reference,
+LaTeX, srepr and the rendered steps; chirality; notes) as data, and, for each sense of rotation, the generated
+callables the numerics need:
 
 * the closed-form orbit branches (parameters -> R, V), or the two balances (R, V, parameters) for the
   root search of numerics.circular;
 * the entries of the co-rotating blocks and the characteristic polynomial's coefficients built from them
   (R, Omega, parameters), the matrices A_0, A_d and the delay;
-* the inertial A(t) (t, R, Omega, parameters), for the monodromy check;
 * the rotating-frame rows of the tone expansion (jets, R, Omega, parameters), for numerics.modeltones.
 
-`load` builds the PlanarModel (it imports SymPy and, for a user's file, executes it); it is called only
-when the key is not in the cache (theory.codegen). The key names the model: 'builtin/<name>', or
-'file/<SHA-256 of the file>' for a user's model file, so a model seen before needs neither SymPy nor its
-file to be executed again.
+The other steps are recipes of their own (methods of CompiledModel): the inertial A(t) (linearize), the
+right-hand side (the model), the co-rotating matrices (corotating), and, where SymPy finds them, the closed
+forms of the roots (roots: the Cardano exponents of a cubic with one real root and a pair, and what follows
+from them: frequencies of x(t), the tone table, the cubic's coefficients, the Liouville trace).
 """
 from __future__ import annotations
 
@@ -103,9 +112,6 @@ def _spec(model):
         if model.has_delay:
             entry["delay"] = add(pars, model.delay, "mpmath", False)
         else:
-            J = linearize.jacobian(model, s, reduce=False)
-            entry["inertial"] = add((S.tau, S.R, S.Omega) + pars, [J[i, j] for i in (0, 1) for j in (0, 2, 1, 3)],
-                                    ["numpy", "scipy"])
             try:
                 _, rows = tones.rotating_frame(model, s, free=True)
                 entry["rows"] = add(tones.JETS + (S.R, S.Omega) + pars, list(rows), "mpmath")
@@ -120,67 +126,80 @@ def _spec(model):
     return {"functions": fns, "payload": payload}
 
 
-def compiled(key: str, load) -> "CompiledModel":
-    """The compiled model `key` (cached); `load()` builds the PlanarModel on a miss."""
-    rec = generate(f"compiled/{key}", lambda: _spec(load()))
-    return CompiledModel(rec["payload"], rec["functions"])
+def _digest(data: bytes) -> str:
+    import hashlib
+    return hashlib.sha256(data).hexdigest()
 
 
 def builtin(name: str) -> "CompiledModel":
-    """A built-in model (theory/models), compiled."""
-    from rayleigh_walker.theory.models import BUILTIN
-    if name not in BUILTIN:
-        raise ModelError(f"model {name!r}: not a built-in model; allowed: {', '.join(BUILTIN)}")
+    """A built-in model (theory/models/builtin), compiled; keyed by the content of its file."""
+    from rayleigh_walker.theory.models import get, source
+    path = source(name)                                   # ModelError for an unknown name
 
     def load():
-        from rayleigh_walker.theory.models import get
         return get(name)
-    return compiled(f"builtin/{name}", load)
+    return CompiledModel(f"builtin:{_digest(path.read_bytes())}", load)
 
 
 def from_file(path) -> "CompiledModel":
     """A user's model file, compiled; keyed by the file's content (a model seen before is not executed again)."""
-    import hashlib
     import os
     if not os.path.isfile(path):
         raise ModelError(f"model file {str(path)!r}: not a file")
     with open(path, "rb") as fh:
-        digest = hashlib.sha256(fh.read()).hexdigest()
+        digest = _digest(fh.read())
 
     def load():
         from rayleigh_walker.theory.models.planar import load_model
         return load_model(path)
-    return compiled(f"file/{digest}", load)
+    return CompiledModel(f"file:{digest}", load)
 
 
 def of_model(model) -> "CompiledModel":
-    """A PlanarModel given as an object (from Python), compiled for this process only (not cached: an object
-    has no stable key)."""
-    from rayleigh_walker.theory.machinery.codegen import _build_and_store, enabled, set_enabled
-    was = enabled()
-    set_enabled(False)
-    try:
-        rec = _build_and_store(f"object/{id(model)}", lambda: _spec(model))
-    finally:
-        set_enabled(was)
-    return CompiledModel(rec["payload"], rec["functions"])
+    """A PlanarModel given as an object (from Python), compiled; keyed by its content (PlanarModel.fingerprint),
+    so two objects with the same content share one cache entry."""
+    return CompiledModel(f"object:{_digest(model.fingerprint().encode())}", lambda: model)
 
 
 class CompiledModel:
-    """A model's generated code and data (see the module docstring); no SymPy needed to use it."""
+    """A model's generated code and data (see the module docstring); no SymPy needed to use it.
 
-    def __init__(self, payload: dict, functions: list):
-        self.payload = payload
-        self.functions = functions
-        self.name = payload["name"]
-        self.units = payload["units"]
-        self.description = payload["description"]
-        self.has_delay = payload["has_delay"]
-        self.chiral = payload["chiral"]
-        self.equations = payload["equations"]
-        self.notes = list(payload["notes"])
-        self.search = {k: tuple(v) for k, v in payload["search"].items()}
-        self.parameter_names = tuple(p[0] for p in payload["parameters"])
+    key: the model's content key; load(): the PlanarModel (called only on a cache miss)."""
+
+    def __init__(self, key: str, load):
+        self.key = key
+        self._load = load
+        self._model = None
+        self._analysis = None
+
+    def _rec(self):
+        """The analysis step (loaded on first use: a study that needs only the exponents never builds it)."""
+        if self._analysis is None:
+            self._analysis = self.recipe("analysis", build=lambda: _spec(self.model()))
+        return self._analysis
+
+    payload = property(lambda self: self._rec()["payload"])
+    functions = property(lambda self: self._rec()["functions"])
+    name = property(lambda self: self.payload["name"])
+    units = property(lambda self: self.payload["units"])
+    description = property(lambda self: self.payload["description"])
+    has_delay = property(lambda self: self.payload["has_delay"])
+    chiral = property(lambda self: self.payload["chiral"])
+    equations = property(lambda self: self.payload["equations"])
+    notes = property(lambda self: list(self.payload["notes"]))
+    search = property(lambda self: {k: tuple(v) for k, v in self.payload["search"].items()})
+    parameter_names = property(lambda self: tuple(p[0] for p in self.payload["parameters"]))
+
+    def model(self):
+        """The PlanarModel (imports SymPy; for a user's file, executes it). Only the builders call it."""
+        if self._model is None:
+            self._model = self._load()
+        return self._model
+
+    def recipe(self, step: str, *options, build):
+        """{'functions', 'payload'} of one step of this model through the one cache: name = key/step/options."""
+        name = "/".join([self.key, step] + [str(o) for o in options])
+        return generate(name, build)
 
     def _fn(self, sense: int, what: str):
         i = self.payload["senses"][str(sense)].get(what)
@@ -237,8 +256,110 @@ class CompiledModel:
         return self._fn(1, "delay")
 
     def inertial(self, sense):
-        """(t, R, Omega, *parameters) -> the 8 entries of rows 2 and 4 of A(t) (numpy), state (x_1, x_1', y_1, y_1')."""
-        return self._fn(sense, "inertial")
+        """(t, R, Omega, *parameters) -> the 8 entries of rows 2 and 4 of A(t) (numpy), state (x_1, x_1', y_1, y_1')
+        (theory.steps.linearize.inertial_recipe)."""
+        def build():
+            from rayleigh_walker.theory.steps import linearize
+            return linearize.inertial_recipe(self.model(), sense)
+        return self.recipe("inertial", sense, build=build)["functions"][0]
+
+    def inertial_matrix(self, sense):
+        """(t, R, Omega, *parameters) -> A(t) as a numpy array (..., 4, 4), state (x_1, x_1', y_1, y_1')."""
+        from rayleigh_walker.theory.machinery.evaluate import matrix_4x4
+        return matrix_4x4(self.inertial(sense))
+
+    def rhs(self, backend: str = "numpy"):
+        """(x, y, v_x, v_y, [x_d, y_d,] *parameters) -> the 4 derivatives (PlanarModel.rhs_spec)."""
+        from rayleigh_walker.theory.machinery.evaluate import modules_for
+        modules_for(backend)
+        return self.recipe("rhs", backend, build=lambda: {"functions": [self.model().rhs_spec(backend)]})[
+            "functions"][0]
+
+    def corotating(self, sense: int = 1, backend: str = "numpy"):
+        """((R, Omega, *parameters) -> A_0, -> A_d) as nested lists (theory.steps.corotating.matrices_recipe)."""
+        def build():
+            from rayleigh_walker.theory.steps import corotating
+            return corotating.matrices_recipe(self.model(), sense, backend)
+        return tuple(self.recipe("corotating", sense, backend, build=build)["functions"])
+
+    # --- what follows from closed-form roots, where SymPy finds them (theory.steps.roots) ------------------
+    def closed_roots(self) -> bool:
+        """True when SymPy solves the characteristic polynomial in closed form (a cubic in one parameter with
+        one real root and a complex pair for every parameter > 0: Cardano). Then the methods below exist."""
+        return self._closed()["payload"]["closed_form"]
+
+    def _closed(self):
+        def build():
+            from rayleigh_walker.theory.steps import roots
+            return roots.closed_form_recipe(self.model())
+        return self.recipe("closed-roots", build=build)
+
+    def _require_closed(self, what: str):
+        if not self.closed_roots():
+            raise ModelError(f"model {self._closed()['payload']['name']!r}: {what} needs closed-form roots, and SymPy found none "
+                             f"({self._closed()['payload']['reason']})")
+
+    def modes(self) -> tuple:
+        """The mode names in the order of theory.steps.roots.GENERIC (real, rotation, pair+, pair-)."""
+        self._require_closed("the mode names")
+        return tuple(self._closed()["payload"]["modes"])
+
+    def exponents(self, backend: str = "numpy"):
+        """parameter -> {mode: mu}, the exact Floquet exponents (Cardano), numpy or mpmath
+        (theory.machinery.evaluate.named_values)."""
+        from rayleigh_walker.theory.machinery.evaluate import check_backend, named_values
+        check_backend(backend)
+        self._require_closed("exponents")
+
+        def build():
+            from rayleigh_walker.theory.steps import roots
+            return roots.exponents_recipe(self.model(), backend)
+        rec = self.recipe("exponents", backend, build=build)
+        return named_values(rec["functions"][0], rec["payload"], backend)
+
+    def x_frequencies(self, backend: str = "numpy", sense: int = 1):
+        """parameter -> {mode: frequency of x(t)} in units of the orbital frequency."""
+        self._require_closed("frequencies of x(t)")
+
+        def build():
+            from rayleigh_walker.theory.steps import roots
+            return roots.x_frequencies_recipe(self.model(), backend, sense)
+        rec = self.recipe("x-frequencies", backend, sense, build=build)
+        fn, modes = rec["functions"][0], rec["payload"]
+        return lambda g: dict(zip(modes, fn(g)))
+
+    def trace_integral(self):
+        """parameter -> int_0^{pi/Omega} tr A dt (Liouville), at the closed-form orbit (math back end)."""
+        def build():
+            from rayleigh_walker.theory.steps import linearize
+            return linearize.trace_recipe(self.model())
+        return self.recipe("trace-integral", build=build)["functions"][0]
+
+    def cubic(self):
+        """(parameter -> [coefficients of Q, highest first], parameter -> [Routh-Hurwitz quantities]), math."""
+        self._require_closed("the cubic")
+
+        def build():
+            from rayleigh_walker.theory.steps import roots
+            return roots.cubic_recipe(self.model())
+        return tuple(self.recipe("cubic", build=build)["functions"])
+
+    def tones(self, N: int, backend: str = "numpy"):
+        """parameter -> [{order, combination, origin, frequency, decay, rotation}] to order N, sorted
+        (theory.steps.tones.tone_recipe; theory.machinery.evaluate.tone_table)."""
+        from rayleigh_walker.theory.machinery.evaluate import check_backend, tone_table
+        check_backend(backend)
+        self._require_closed("the tone table")
+
+        def build():
+            from rayleigh_walker.theory.steps import tones
+            rows, spec = tones.tone_recipe(self.model(), N, backend)
+            return {"functions": spec, "payload": [{"order": r["order"], "combination": list(r["combination"]),
+                                                    "origin": r["origin"], "rotation": r["rotation"]} for r in rows]}
+        rec = self.recipe("tones", N, backend, build=build)
+        roots_fn, fns = rec["functions"]
+        rows = [{**r, "combination": tuple(r["combination"])} for r in rec["payload"]]
+        return tone_table(rows, roots_fn, fns, backend)
 
     def rows(self, sense):
         return self._fn(sense, "rows")

@@ -6,8 +6,9 @@ import scipy.optimize
 import scipy.special
 import sympy as sp
 
-from rayleigh_walker.numerics.methods import ode
+from rayleigh_walker.numerics.studies import rayleigh as ode
 from rayleigh_walker.theory.steps import circular, energy
+from rayleigh_walker.numerics.studies import onebounce as nob
 from rayleigh_walker.theory.paper import dimensionless as model, printed as paper, propulsion
 from rayleigh_walker.theory.models import get as get_model
 from rayleigh_walker.theory.machinery import symbols as S
@@ -138,8 +139,8 @@ def _free_speed():
     z0 = kF * V0_TYPICAL * TF
     Ch0 = 1e-6                                               # arbitrary: only ratios matter
     mu0 = Ch0 * kF * scipy.special.j1(z0) / V0_TYPICAL       # so that the exact speed is V0_TYPICAL
-    v_exact = propulsion.exact_free_speed(Ch0, 1.0, kF, TF, mu0)
-    v_trunc = propulsion.truncated_free_speed(Ch0, 1.0, kF, TF, mu0)
+    v_exact = nob.exact_free_speed(Ch0, 1.0, kF, TF, mu0)
+    v_trunc = nob.truncated_free_speed(Ch0, 1.0, kF, TF, mu0)
     err_fn = sp.lambdify(S.z, propulsion.truncation_error()[0], modules="mpmath")
     err = float(err_fn(z0))
     series = propulsion.truncation_error()[1]

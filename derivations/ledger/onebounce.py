@@ -8,6 +8,7 @@ import sympy as sp
 
 from rayleigh_walker.numerics.studies import memory
 from rayleigh_walker.numerics.studies import onebounce as N
+from rayleigh_walker.theory import paper_code
 from rayleigh_walker.theory.paper import onebounce as ob
 from rayleigh_walker.theory.paper import printed as paper
 from rayleigh_walker.theory.machinery import symbols as S
@@ -52,7 +53,7 @@ def _prefactor():
     p = N.WalkerParameters.paper()
     o = N.one_bounce_orbit(p)
     a = o.radius * p.omega / p.V_free
-    a_series = float(ob.prefactor_function()(p.nu, p.eps))
+    a_series = float(paper_code.onebounce_prefactor()(p.nu, p.eps))
     nu_needed = nu_for_prefactor(A.value, p.eps)
     T_V_needed = p.T_V * p.nu / nu_needed
     part = against("a of the one-bounce model of the paper's drop", a, A)

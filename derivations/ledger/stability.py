@@ -6,9 +6,9 @@ import scipy.optimize
 import sympy as sp
 from scipy.integrate import solve_ivp
 
-from rayleigh_walker.numerics.methods import monodromy as mono
-from rayleigh_walker.numerics.methods import ode
-from rayleigh_walker.numerics.methods.ode import paper_rhs
+from rayleigh_walker.numerics.studies import floquet as mono
+from rayleigh_walker.numerics.studies import rayleigh as ode
+from rayleigh_walker.numerics.studies.rayleigh import paper_rhs
 from rayleigh_walker.theory.steps import hill, linearize, roots
 from rayleigh_walker.theory.paper import printed as paper
 from rayleigh_walker.theory.machinery import symbols as S

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
-from rayleigh_walker.numerics.methods import monodromy as mono  # noqa: E402
+from rayleigh_walker.numerics.studies import floquet as mono  # noqa: E402
 from rayleigh_walker.theory.steps import energy, roots
 from rayleigh_walker.theory.paper import printed as paper, propulsion  # noqa: E402
 from rayleigh_walker.theory.models import get as get_model  # noqa: E402

@@ -23,12 +23,8 @@ from itertools import permutations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from rayleigh_walker.theory import generated
-from rayleigh_walker.numerics.methods.parallel import DEFAULT, map_tasks
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
-#: the paper's model: its exact exponents (theory.roots, through the cache) label the modes of its monodromy
-MODES = generated.paper_modes()
 SEPARATION = 1e-3          # r_44 below this: the small multiplier is taken from the Schur complement
 
 
@@ -42,24 +38,6 @@ class Multipliers:
 
     def exponents(self) -> np.ndarray:
         return wrap_mu((self.log_abs + 1j * self.arg) / np.pi)
-
-
-@dataclass(frozen=True)
-class FloquetResult:
-    gamma: float
-    method: str
-    exponents: dict               # mode -> complex mu
-    log_abs_multipliers: dict     # mode -> log|rho|
-    liouville_log_det: float
-    liouville_expected: float
-    info: dict = field(default_factory=dict)
-
-    def as_json(self) -> dict:
-        return {"gamma": self.gamma, "method": self.method,
-                "exponents": [{"mode": m, "re": float(self.exponents[m].real), "im": float(self.exponents[m].imag)}
-                              for m in MODES],
-                "log_abs_multipliers": [float(self.log_abs_multipliers[m]) for m in MODES],
-                "liouville": {"log_det": self.liouville_log_det, "expected": self.liouville_expected}}
 
 
 def wrap_mu(mu):
@@ -152,9 +130,11 @@ def multipliers_from_factors(Q, R, logdiag, sign44) -> Multipliers:
 
 
 def match_modes(mult: Multipliers, exact: dict):
-    """Assign each numerical multiplier to the exact mode it is closest to (log|rho| and arg distance)."""
-    ex_la = np.array([np.pi * exact[m].real for m in MODES])
-    ex_arg = np.array([np.pi * exact[m].imag for m in MODES])
+    """Assign each numerical multiplier to the exact mode it is closest to (log|rho| and arg distance).
+    exact: {mode: mu} of four modes; returns {mode: index into mult}."""
+    modes = list(exact)
+    ex_la = np.array([np.pi * exact[m].real for m in modes])
+    ex_arg = np.array([np.pi * exact[m].imag for m in modes])
     best, best_cost = None, np.inf
     for perm in permutations(range(4)):
         la, ar = mult.log_abs[list(perm)], mult.arg[list(perm)]
@@ -162,68 +142,4 @@ def match_modes(mult: Multipliers, exact: dict):
         cost = np.sum(np.abs(la - ex_la) / (1 + np.abs(ex_la)) + darg)
         if cost < best_cost:
             best, best_cost = perm, cost
-    return {m: int(best[i]) for i, m in enumerate(MODES)}
-
-
-def exact(gamma: float) -> dict:
-    """Exact exponents of the paper's model at one Gamma (mpmath, digits sized to Gamma), as complex numbers."""
-    return {m: complex(v) for m, v in generated.paper_exponents("mpmath")(gamma).items()}
-
-
-def liouville_expected(gamma: float) -> float:
-    return float(generated.paper_trace_integral()(gamma))
-
-
-def paper_matrix(gamma: float):
-    """A(t) of the paper's model at Gamma, on its orbit R = Omega = 1 (theory.linearize, generated)."""
-    A = generated.paper_matrix()
-    return lambda t: A(t, gamma)
-
-
-def monodromy(gamma: float, rtol: float = 1e-13) -> FloquetResult:
-    """Floquet exponents at one Gamma from the structured monodromy, matched to the exact modes."""
-    g = finite_real("gamma", gamma, positive=True)
-    mult = structured_monodromy(paper_matrix(g), np.pi, rtol=rtol)
-    ex = exact(g)
-    idx = match_modes(mult, ex)
-    mus = mult.exponents()
-    return FloquetResult(g, "monodromy", {m: complex(mus[idx[m]]) for m in MODES},
-                         {m: float(mult.log_abs[idx[m]]) for m in MODES},
-                         mult.info["log_det"], liouville_expected(g),
-                         {"intervals": mult.info["intervals"], "rtol": rtol, "nfev": mult.info["nfev"]})
-
-
-def exact_result(gamma: float) -> FloquetResult:
-    g = finite_real("gamma", gamma, positive=True)
-    ex = exact(g)
-    exw = {m: complex(wrap_mu(v)) for m, v in ex.items()}
-    lid = liouville_expected(g)
-    return FloquetResult(g, "exact", exw, {m: float(np.pi * exw[m].real) for m in MODES},
-                         float(np.pi * sum(v.real for v in exw.values())), lid, {})
-
-
-def sweep(gammas, method: str = "monodromy", progress=None, executor=DEFAULT) -> dict:
-    """Exponents over an array of Gamma: {mode: complex array}, modes continuous by construction
-    (each point is matched to its exact twin). `progress(done, n)` is called as points finish.
-    executor: where the Gammas run (numerics.parallel.map_tasks: the default local pool, None for
-    serial, or any concurrent.futures.Executor such as a Dask cluster's); the results do not depend on it."""
-    gammas = np.atleast_1d(np.asarray(gammas, float))
-    if method not in ("monodromy", "exact"):
-        raise ParameterError(f"method={method!r}: allowed: 'monodromy', 'exact'")
-    fn = monodromy if method == "monodromy" else exact_result
-    results = map_tasks(fn, [float(g) for g in gammas], executor, progress)
-    out = {m: np.array([r.exponents[m] for r in results], complex) for m in MODES}
-    return {"gamma": gammas, "exponents": out, "results": results}
-
-
-def relative_errors(res: FloquetResult, ex: dict | None = None) -> dict:
-    """Per mode: (error of Re, error of Im), relative where the exact part is non-zero, else absolute."""
-    ex = exact(res.gamma) if ex is None else ex
-    out = {}
-    for m in MODES:
-        e = complex(wrap_mu(ex[m]))
-        n = res.exponents[m]
-        re = abs(n.real - e.real) / abs(e.real) if e.real != 0 else abs(n.real)
-        im = abs(n.imag - e.imag) / abs(e.imag) if e.imag != 0 else abs(n.imag)
-        out[m] = (re, im)
-    return out
+    return {m: int(best[i]) for i, m in enumerate(modes)}

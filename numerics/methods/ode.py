@@ -1,4 +1,5 @@
-"""Integration of Eq. (3) (dimensionless) and Eq. (2) (SI), with the generated right-hand sides.
+"""Integration of any delay-free model with its generated right-hand side (`integrate_model`), and the
+solver and result type the studies share (`solve`, `Trajectory`).
 
 Results carry the tolerances used; a solver failure raises instead of returning NaN.
 """
@@ -10,7 +11,6 @@ from functools import lru_cache
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from rayleigh_walker.theory import generated
 from rayleigh_walker.theory.machinery.validation import finite_real
 
 
@@ -47,7 +47,9 @@ class Trajectory:
         return np.hypot(self.state[..., 1, :], self.state[..., 3, :])
 
 
-def _solve(f, y0, t_max, t_eval, rtol, atol, method, units, nstate):
+def solve(f, y0, t_max, t_eval, rtol, atol, method, units, nstate):
+    """solve_ivp of ds/dt = f(*s) from y0 (or an (n, nstate) array of initial states, integrated together) to
+    t_max with dense output; IntegrationError on failure."""
     y0 = np.asarray(y0, float)
     many = y0.ndim == 2
     flat0 = y0.reshape(-1)
@@ -80,39 +82,8 @@ def integrate_model(m, values: dict, initial, t_max: float, t_eval=None, rtol: f
     """Integrate any (delay-free) model from `initial` = (x, y, v_x, v_y) (its state order; or an (n, 4)
     array of them) to t_max, with the parameter values {symbol: number}; the model's own units."""
     if m.has_delay:
-        raise ValueError(f"model {m.name!r} has a delay: use numerics.delay")
+        raise ValueError(f"model {m.name!r} has a delay: use numerics.methods.delay")
     T = finite_real("t_max", t_max, positive=True)
     p = [float(values[s]) for s in m.symbols]
     f = _rhs(m, "math" if np.ndim(initial) == 1 else "numpy")
-    return _solve(lambda a, b, c, d: f(a, b, c, d, *p), initial, T, t_eval, rtol, atol, method, m.units, 4)
-
-
-def integrate(Gamma: float, initial, t_max: float, t_eval=None, rtol: float = 1e-10, atol: float = 1e-12,
-              method: str = "DOP853") -> Trajectory:
-    """Integrate Eq. (3), the paper's model (models.rayleigh), from `initial` = (x, x', y, y') (the paper's
-    order; or an (n, 4) array of them) to t_max. The state of the result is in the same order."""
-    G = finite_real("Gamma", Gamma, positive=True)
-    T = finite_real("t_max", t_max, positive=True)
-    f = paper_rhs("math" if np.ndim(initial) == 1 else "numpy")
-    return _solve(lambda a, b, c, d: f(a, b, c, d, G), initial, T, t_eval, rtol, atol, method,
-                  "dimensionless (time 1/omega, length V_0/omega)", 4)
-
-
-def paper_rhs(backend: str = "numpy"):
-    """f(x, x', y, y', Gamma) -> (x', x'', y', y''): the paper's model in the paper's state order."""
-    f = generated.model_rhs(generated.PAPER, backend)
-
-    def paper_order(x, xd, y, yd, G):
-        _, _, ax, ay = f(x, y, xd, yd, G)
-        return xd, ax, yd, ay
-    return paper_order
-
-
-def integrate_physical(params, initial, t_max: float, t_eval=None, rtol: float = 1e-10,
-                       atol: float = 1e-14, method: str = "DOP853") -> Trajectory:
-    """Integrate Eq. (2) in SI units: initial = (X [m], V_X [m/s], Y [m], V_Y [m/s]), t in s."""
-    T = finite_real("t_max", t_max, positive=True, unit="s")
-    from rayleigh_walker.theory.paper import dimensionless as model
-    f = model.rhs_dimensional("math" if np.ndim(initial) == 1 else "numpy")
-    w, tv, v0 = params.omega, params.T_V, params.V_0
-    return _solve(lambda a, b, c, d: f(a, b, c, d, w, tv, v0), initial, T, t_eval, rtol, atol, method, "SI", 4)
+    return solve(lambda a, b, c, d: f(a, b, c, d, *p), initial, T, t_eval, rtol, atol, method, m.units, 4)

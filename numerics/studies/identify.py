@@ -23,9 +23,9 @@ def predicted_tones(gamma: float, order: int = 3) -> list[dict]:
     Keeps the orbit itself ('orbit', combination (1, 0, 0, 0)) and every combination without a_0;
     the other a_0 rows repeat a lower-order tone with amplitude x a_0. Values are floats.
     """
-    from rayleigh_walker.theory.generated import paper_tones
+    from rayleigh_walker.numerics.studies.rayleigh import compiled_model
     out = []
-    for r in paper_tones(order, "mpmath")(gamma):
+    for r in compiled_model().tones(order, "mpmath")(gamma):
         if r["rotation"] and r["combination"] != ORBIT:
             continue
         out.append({**r, "frequency": float(r["frequency"]), "decay": float(r["decay"]),

@@ -26,7 +26,7 @@ from rayleigh_walker.numerics.studies import onebounce as N
 from rayleigh_walker.numerics.methods import parallel
 from rayleigh_walker.numerics.methods.spectral import estimate_tones
 from rayleigh_walker.numerics.studies.transients import convergence_fit
-from rayleigh_walker.theory import generated as G
+from rayleigh_walker.theory import paper_code
 from rayleigh_walker.theory.machinery.validation import finite_real
 
 
@@ -59,7 +59,7 @@ class SweepPoint:
 def sweep_point(eps: float, Gamma: float) -> SweepPoint:
     p = N.WalkerParameters.memory_path(eps, Gamma)
     o, r = N.one_bounce_orbit(p), N.rayleigh_orbit(p)
-    a_series = float(G.onebounce_prefactor()(p.nu, p.eps))
+    a_series = float(paper_code.onebounce_prefactor()(p.nu, p.eps))
     return SweepPoint(p.eps, p.nu, p.Gamma, o.radius / r.radius, o.orbital_frequency / r.orbital_frequency,
                       o.slowest_rate / r.slowest_rate, _pair_tone(o), _pair_tone(r), o.stable, a_series)
 
@@ -124,6 +124,13 @@ def transient_comparison(eps: float, Gamma: float, samples_per_period: int = 64,
     return _RUNS[key]
 
 
+#: the two models of the comparison, each integrated from the circle history h of the kicked orbit
+_INTEGRATE = {
+    "one-bounce": lambda p, h, t_max, t, rtol: N.integrate(p, h, t_max, t_eval=t, rtol=rtol, error_estimate=False).state,
+    "rayleigh": lambda p, h, t_max, t, rtol: N.integrate_rayleigh(p, h(0.0), t_max, t_eval=t, rtol=max(rtol, 1e-12))[1],
+}
+
+
 def _transient_comparison(eps, Gamma, samples_per_period, rtol, lower):
     p = N.WalkerParameters.memory_path(eps, Gamma)
     p1 = N.WalkerParameters(**{**p.as_dict(), "kappa": 1.44 * p.kappa})
@@ -134,10 +141,7 @@ def _transient_comparison(eps, Gamma, samples_per_period, rtol, lower):
         n = int(math.ceil(t_max * o.orbital_frequency / (2 * math.pi) * samples_per_period)) + 1
         t = np.linspace(0.0, t_max, n)
         h = N.circle_history(o1.radius, o1.orbital_frequency)
-        if model == "one-bounce":
-            st = N.integrate(p, h, t_max, t_eval=t, rtol=rtol, error_estimate=False).state
-        else:
-            _, st = N.integrate_rayleigh(p, h(0.0), t_max, t_eval=t, rtol=max(rtol, 1e-12))
+        st = _INTEGRATE[model](p, h, t_max, t, rtol)
         out[model] = _measure(model, t, st, o, lower)
     return p, out
 

@@ -27,13 +27,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from functools import lru_cache
+
 import mpmath
 import numpy as np
 from scipy.special import jn_zeros
 
 from rayleigh_walker.numerics.methods.dde_spectrum import polish_roots, rightmost_roots
 from rayleigh_walker.numerics.methods.delay import DelayTrajectory, integrate_dde
-from rayleigh_walker.theory import generated as G
+from rayleigh_walker.numerics.studies.rayleigh import compiled_model as rayleigh_model
+from rayleigh_walker.theory import compiled, paper_code
 from rayleigh_walker.theory.paper import printed as paper
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
@@ -48,7 +51,38 @@ FIELDS = (("m", "--mass", "kg"), ("mu_0", "--drag", "kg/s"), ("Ch_0", "--wave-co
 
 
 def _gamma0_function():
-    return G.appendix_gamma0()
+    return paper_code.appendix_gamma0()
+
+
+@lru_cache(maxsize=None)
+def one_bounce_model() -> compiled.CompiledModel:
+    """The one-bounce model (the built-in 'one-bounce'), compiled: its right-hand side and co-rotating matrices."""
+    return compiled.builtin("one-bounce")
+
+
+def exact_free_speed(C: float, h_0: float, k_F: float, T_F: float, mu_0: float, dps: int = 30) -> float:
+    """Free-walking speed V > 0 of -mu_0 V + C h_0 k_F J_1(k_F T_F V) = 0 (mpmath findroot on the derived,
+    untruncated balance of theory.paper.propulsion, generated).
+
+    A walking state exists only when gamma_0 = C h_0 k_F^2 T_F/2 - mu_0 > 0; otherwise ParameterError.
+    The root is the one in (0, j_{1,1}/(k_F T_F))."""
+    vals = [finite_real(n, v, positive=True) for n, v in (("C", C), ("h_0", h_0), ("k_F", k_F), ("T_F", T_F),
+                                                            ("mu_0", mu_0))]
+    g0 = paper_code.appendix_gamma0()(vals[0] * vals[1], vals[2], vals[3], vals[4])
+    if g0 <= 0:
+        raise ParameterError(f"mu_0={mu_0!r}: no walking state, gamma_0 = C h_0 k_F^2 T_F/2 - mu_0 = {g0:.3g} "
+                             "must be > 0")
+    fV, _ = paper_code.appendix_free_speed()
+    vmax = mpmath.besseljzero(1, 1) / (vals[2] * vals[3])
+    with mpmath.workdps(dps):
+        root = mpmath.findroot(lambda V: fV(V, *vals), (vmax * mpmath.mpf("1e-6"), vmax * (1 - mpmath.mpf("1e-12"))),
+                               solver="anderson")
+    return float(root)
+
+
+def truncated_free_speed(C: float, h_0: float, k_F: float, T_F: float, mu_0: float) -> float:
+    """V_0 of the cubic truncation, from the derived gamma_0 and V_0 (generated)."""
+    return float(paper_code.appendix_free_speed()[1](C, h_0, k_F, T_F, mu_0))
 
 
 @dataclass(frozen=True)
@@ -114,12 +148,12 @@ class WalkerParameters:
     @property
     def V_free(self) -> float:
         """Exact free speed of the untruncated force (mpmath root)."""
-        return G.exact_free_speed(self.Ch_0, 1.0, self.k_F, self.T_F, self.mu_0)
+        return exact_free_speed(self.Ch_0, 1.0, self.k_F, self.T_F, self.mu_0)
 
     @property
     def V_0(self) -> float:
         """The appendix's V_0 (cubic truncation), the Rayleigh twin's speed."""
-        return G.truncated_free_speed(self.Ch_0, 1.0, self.k_F, self.T_F, self.mu_0)
+        return truncated_free_speed(self.Ch_0, 1.0, self.k_F, self.T_F, self.mu_0)
 
     @property
     def nu(self) -> float:
@@ -147,7 +181,7 @@ class WalkerParameters:
         j11 = float(jn_zeros(1, 1)[0])
         if not z < j11:
             raise ParameterError(f"V_0={V_0!r}: k_F V_0 T_F = {z:.4g}; allowed: below j_1,1 = {j11:.5g} (first lobe of J_1)")
-        fmu, fch = G.onebounce_calibration()
+        fmu, fch = paper_code.onebounce_calibration()
         g0 = m / T_V
         return cls(m, float(fmu(g0, z, k_F, T_F)), float(fch(g0, z, k_F, T_F)), k_F, T_F, kappa)
 
@@ -229,7 +263,7 @@ def orbit_mp(m, mu_0, Ch_0_, k_F, T_F, kappa, dps: int = 30):
     so unique). R: the root on the first lobe of the tangential balance, 2 k_F R sin(psi) in (0, j_{1,1})
     (the branch continued from free walking). ParameterError when that lobe has no root: the drop cannot
     walk on an orbit of that frequency."""
-    kap, rad = G.onebounce_orbit_functions()
+    kap, rad = paper_code.onebounce_orbit_functions()
     p = [mpmath.mpf(v) for v in (m, mu_0, Ch_0_, k_F, T_F, kappa)]
     with mpmath.workdps(dps):
         # tan x >= x gives Omega <= omega/sqrt(1 + nu/2) < pi/T_F; halve down to a lower bracket
@@ -276,7 +310,7 @@ def characteristic_determinant(params, dps: int = 30):
     A_0 + A_1 nearly cancel at the orbit (their sum is O(Omega^2), their entries O(mu_0/(m T_F))), so
     roots near 0 need the matrices at more than double precision; the orbit is solved at the same
     precision. Returns (function, (R, Omega))."""
-    f0, f1 = G.corotating_matrices("one-bounce", "mpmath")
+    f0, f1 = one_bounce_model().corotating(1, "mpmath")
     with mpmath.workdps(dps):
         p = [mpmath.mpf(v) for v in params]
         Rr, W, _ = orbit_mp(*params, dps=dps)
@@ -299,7 +333,7 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
     ~1e-8 Omega. root_residual records the largest |polished - candidate|/Omega."""
     det, (R_mp, W_mp) = characteristic_determinant(p.values())
     R, W, V = float(R_mp), float(W_mp), float(R_mp * W_mp)
-    f0, f1 = G.corotating_matrices("one-bounce", "numpy")
+    f0, f1 = one_bounce_model().corotating(1, "numpy")
     with np.errstate(all="ignore"):
         A0 = np.array(f0(R, W, *p.values()), dtype=float)
         A1 = np.array(f1(R, W, *p.values()), dtype=float)
@@ -329,7 +363,7 @@ def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
 
 
 def _rayleigh_cubic():
-    return G.paper_cubic()
+    return rayleigh_model().cubic()
 
 
 def rayleigh_orbit(p: WalkerParameters) -> Orbit:
@@ -345,10 +379,21 @@ def rayleigh_orbit(p: WalkerParameters) -> Orbit:
     return Orbit("rayleigh", p.V_0 / w, w, p.V_0, stable, roots, 0j, 0.0, p)
 
 
+#: the two models of this study: model -> (its orbit, the name of its free speed in WalkerParameters)
+MODELS = {"one-bounce": (one_bounce_orbit, "V_free"), "rayleigh": (rayleigh_orbit, "V_0")}
+
+
+def free_speed(p: WalkerParameters, model: str = "one-bounce") -> float:
+    """The free-walking speed of `model`: the exact one (one-bounce) or the cubic truncation's V_0 (rayleigh)."""
+    if model not in MODELS:
+        raise ParameterError(f"model={model!r}: allowed: 'rayleigh', 'one-bounce'")
+    return getattr(p, MODELS[model][1])
+
+
 def orbit(p: WalkerParameters, model: str = "one-bounce") -> Orbit:
     """The orbit of `model` ('one-bounce' or 'rayleigh'); parameters whose arithmetic over- or
     underflows on the way get a ParameterError naming them all."""
-    fn = {"one-bounce": one_bounce_orbit, "rayleigh": rayleigh_orbit}.get(model)
+    fn = MODELS.get(model, (None,))[0]
     if fn is None:
         raise ParameterError(f"model={model!r}: allowed: 'rayleigh', 'one-bounce'")
     try:
@@ -371,7 +416,7 @@ def circle_history(R: float, Omega: float, phase: float = 0.0):
 def _rhs():
     """The generated right-hand side of models/one_bounce.py for scalar arguments (math, scipy's Bessel
     function): the delay integrator calls it once per stage."""
-    return G.model_rhs("one-bounce", "math")
+    return one_bounce_model().rhs("math")
 
 
 def integrate(p: WalkerParameters, history, t_max: float, t_eval=None, rtol: float = 1e-9,
@@ -398,7 +443,7 @@ def integrate(p: WalkerParameters, history, t_max: float, t_eval=None, rtol: flo
 def integrate_rayleigh(p: WalkerParameters, initial, t_max: float, t_eval=None, rtol: float = 1e-10):
     """The Rayleigh twin (Eq. (2) in SI) from initial = (x, y, v_x, v_y); returns (t, states (4, n)) in
     the delay model's ordering."""
-    from rayleigh_walker.numerics.methods.ode import integrate_physical
+    from rayleigh_walker.numerics.studies.rayleigh import integrate_physical
     from rayleigh_walker.theory.paper.dimensionless import Parameters
     par = Parameters(V_0=p.V_0, T_V=p.T_V, omega=p.omega)
     x, y, vx, vy = initial

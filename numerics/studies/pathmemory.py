@@ -39,7 +39,8 @@ from functools import lru_cache
 import numpy as np
 
 from rayleigh_walker.numerics.methods.parallel import DEFAULT
-from rayleigh_walker.theory import generated as G
+from rayleigh_walker.numerics.studies.rayleigh import compiled_model as rayleigh_model
+from rayleigh_walker.theory import paper_code
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
 GL_NODES = 12
@@ -54,7 +55,7 @@ OPTION = {"m": "mass", "D": "drag", "A": "wave-amplitude", "k_F": "k-faraday", "
 
 
 def _fn():
-    return G.pathmemory()
+    return paper_code.pathmemory()
 
 
 @lru_cache(maxsize=None)
@@ -744,7 +745,7 @@ def _rayleigh_roots(p: PathMemoryParameters):
     Eq. (2) the reduction is with omega -> omega_M, T_V -> (m + m_a)/gamma_0: path-memory-low-memory)."""
     red = p.reduction()
     w, Tv = red["omega_M"], red["T_V"]
-    coeffs, _ = G.paper_cubic()
+    coeffs, _ = rayleigh_model().cubic()
     lam = np.roots(np.array(coeffs(1 / (w * Tv)), float)) * w
     return w, lam
 

@@ -52,9 +52,10 @@ from functools import partial
 
 import numpy as np
 
-from rayleigh_walker.numerics.methods.ode import IntegrationError, Trajectory, integrate
+from rayleigh_walker.numerics.methods.ode import IntegrationError, Trajectory
+from rayleigh_walker.numerics.studies.rayleigh import integrate
 from rayleigh_walker.numerics.methods.parallel import DEFAULT, map_tasks
-from rayleigh_walker.theory import generated
+from rayleigh_walker.numerics.studies.rayleigh import compiled_model
 from rayleigh_walker.theory.paper import printed as paper
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
@@ -209,7 +210,7 @@ def linear_rate(gammas) -> np.ndarray:
     Accepts a scalar or an array of Gamma > 0; returns an array of the same shape.
     """
     g = _gamma_array(gammas)
-    ex = generated.paper_exponents("numpy")(g)
+    ex = compiled_model().exponents("numpy")(g)
     b = np.min(np.stack([-ex[m].real for m in ("fast", "slow+", "slow-")]), axis=0)
     if not np.all(np.isfinite(b)) or np.any(b <= 0):
         raise RuntimeError(f"linear rates not finite and positive: {b}")

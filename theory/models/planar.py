@@ -20,11 +20,12 @@ import importlib.util
 import math
 import numbers
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Mapping
 
 import sympy as sp
 
+from rayleigh_walker.theory.machinery.evaluate import modules_for
 from rayleigh_walker.theory.machinery.validation import ModelError, ParameterError
 
 
@@ -206,13 +207,29 @@ class PlanarModel:
             out[s] = float(v)
         return out
 
-    def lambdified_rhs(self, backend: str = "numpy"):
-        """f(x, y, v_x, v_y, [x_d, y_d,] *parameters) -> 4 derivatives (generated code)."""
-        mods = {"numpy": ["numpy", "scipy"], "math": ["math", "scipy"], "mpmath": "mpmath"}.get(backend)
-        if mods is None:
-            raise ValueError(f"backend={backend!r}: allowed: 'numpy', 'math', 'mpmath'")
+    def rhs_spec(self, backend: str = "numpy") -> tuple:
+        """(args, exprs, modules, cse) of the right-hand side f(x, y, v_x, v_y, [x_d, y_d,] *parameters) -> 4
+        derivatives: the recipe that lambdified_rhs and theory.compiled generate."""
         args = self.state + (self.delayed or ()) + self.symbols
-        return sp.lambdify(args, list(self.rhs()), modules=mods, cse=True)
+        return args, list(self.rhs()), modules_for(backend), True
+
+    def lambdified_rhs(self, backend: str = "numpy"):
+        """f(x, y, v_x, v_y, [x_d, y_d,] *parameters) -> 4 derivatives (generated code, uncached)."""
+        args, exprs, mods, cse = self.rhs_spec(backend)
+        return sp.lambdify(args, exprs, modules=mods, cse=cse)
+
+    def fingerprint(self) -> str:
+        """The model's content as text: every field, SymPy objects by srepr. Equal content, equal text; it keys
+        the generated code of a model given as an object (theory.compiled.of_model)."""
+        def text(v):
+            if isinstance(v, sp.Basic):
+                return sp.srepr(v)
+            if isinstance(v, (tuple, list)):
+                return "(" + ",".join(text(e) for e in v) + ")"
+            if isinstance(v, Mapping):
+                return "{" + ",".join(f"{text(k)}:{text(e)}" for k, e in sorted(v.items(), key=lambda kv: str(kv[0]))) + "}"
+            return repr(v)
+        return ";".join(f"{f.name}={text(getattr(self, f.name))}" for f in fields(self))
 
 
 def load_model(path: str) -> PlanarModel:

@@ -212,3 +212,32 @@ class Parameters:
     def as_dict(self) -> dict:
         return {"V_0": self.V_0, "omega": self.omega, "T_V": self.T_V, "lambda_F": self.lambda_F,
                 "T_F": self.T_F, "Gamma": self.Gamma, "R": self.R, "T_R": self.T_R}
+
+
+# --- the paper's model as the pipeline's input -------------------------------------------------------------
+
+@lru_cache(maxsize=None)
+def planar_model():
+    """Eq. (3) as a PlanarModel (the built-in 'rayleigh' is this object): the acceleration is the right-hand
+    side of the derived Eq. (3), not typed; the printed forms come from theory.paper.printed; default Gamma the
+    paper's experimental 25.5."""
+    from rayleigh_walker.theory.models.planar import PlanarModel
+    xs, ys, v_x, v_y = sp.symbols("x y v_x v_y", real=True)
+    tau = S.tau
+    eq3 = derive()["rayleigh-dimensionless"].equation
+    jets = {x(tau).diff(tau): v_x, y(tau).diff(tau): v_y}
+    pos = {x(tau): xs, y(tau): ys}
+    acceleration = tuple(sp.expand(e.subs(jets).subs(pos)) for e in eq3.rhs)
+    return PlanarModel(
+        name="rayleigh",
+        position=(xs, ys),
+        velocity=(v_x, v_y),
+        acceleration=acceleration,
+        parameters={S.Gamma: P.GAMMA_EXPERIMENT.value},
+        description="the paper's Eq. (3): the two-dimensional Rayleigh oscillator in a harmonic well",
+        units="Eq. (3): time in 1/omega, lengths in V_0/omega, speeds in V_0",
+        paper_forms=P.RAYLEIGH_FORMS,
+        mode_names={"rotation": "neutral", "real": "fast", "pair+": "slow+", "pair-": "slow-"},
+        latex_names={S.Gamma: r"\Gamma", v_x: r"\dot{x}", v_y: r"\dot{y}"},
+        scales={"length": LENGTH_SCALE, "time": TIME_SCALE},
+    )

@@ -113,10 +113,41 @@ def _half_angle(e):
     return e.subs({s: sp.sin(psi), c: sp.cos(psi)})
 
 
+def _paper_drop() -> dict:
+    """The paper's drop: m from the diameter and the assumed density, kappa from Gamma = 25.5, and mu_0, C h_0
+    calibrated to T_V = m/gamma_0 and the exact free speed V_0 = 10 mm/s."""
+    import math
+
+    import mpmath
+
+    from rayleigh_walker.theory.paper import printed as paper
+    m = paper.ASSUMED_DENSITY * math.pi * paper.DROP_DIAMETER.si ** 3 / 6
+    T_V, V_0, T_F = paper.T_V.si, paper.DROP_SPEED.si, paper.T_F.si
+    k_F = 2 * math.pi / paper.LAMBDA_F.si
+    kappa = m / (paper.GAMMA_EXPERIMENT.value * T_V) ** 2
+    fmu, fch = calibration_functions()
+    with mpmath.workdps(30):
+        mu_0, Ch_0v = float(fmu(m / T_V, k_F * V_0 * T_F, k_F, T_F)), float(fch(m / T_V, k_F * V_0 * T_F, k_F, T_F))
+    return dict(zip(PARAMS, (m, mu_0, Ch_0v, k_F, T_F, kappa)))
+
+
+@lru_cache(maxsize=None)
 def model():
-    """The one-bounce model as a PlanarModel (models/one_bounce.py), the pipeline's input."""
-    from rayleigh_walker.theory.models import get
-    return get("one-bounce")
+    """The one-bounce model as a PlanarModel, the pipeline's input (the built-in 'one-bounce' is this object):
+    the delay equation with the derived wave force, at the paper's drop."""
+    from rayleigh_walker.theory.models.planar import PlanarModel
+    F = wave_force()
+    return PlanarModel(
+        name="one-bounce",
+        position=(x, y), velocity=(vx, vy),
+        acceleration=tuple((-S.kappa * c - S.mu_0 * v + f) / S.m for c, v, f in zip((x, y), (vx, vy), F)),
+        parameters=_paper_drop(),
+        delayed=(xd, yd), delay=S.T_F,
+        description="the appendix's one-bounce model, untruncated: a delay equation",
+        units="SI: m, s, kg",
+        search={"radius": (1e-7, 1.0), "speed": (1e-6, 10.0)},
+        latex_names={Ch_0: "C h_0", S.mu_0: r"\mu_0", S.kappa: r"\kappa", S.k_F: "k_F", S.T_F: "T_F"},
+    )
 
 
 @lru_cache(maxsize=None)
@@ -280,21 +311,30 @@ def derive() -> dict[str, Derived]:
     return {d.label: d for d in (force, free, bal, fr, rr, pref, calib, lin)}
 
 
-# --- generated callables (cached: theory.generated); the numeric procedures are in numerics.onebounce --------
+# --- generated code: the recipes (theory.paper_code runs them through the cache) ---------------------------
+
+def calibration_recipe() -> dict:
+    """(gamma_0, z, k_F, T_F) -> mu_0 and -> Ch_0 (mpmath): the calibration."""
+    cal = calibration()
+    args = (S.gamma_0, S.z, S.k_F, S.T_F)
+    return {"functions": [(args, cal[S.mu_0], "mpmath", False), (args, cal[Ch_0], "mpmath", False)]}
+
+
+def orbit_functions_recipe() -> dict:
+    """(Omega, *PARAMS) -> kappa(Omega) and (R, Omega, *PARAMS) -> the tangential residual (mpmath): the derived
+    frequency relation and radius equation (orbit_relations)."""
+    _, freq, radius = orbit_relations()
+    return {"functions": [((Omega,) + PARAMS, freq.rhs, "mpmath", False),
+                          ((R, Omega) + PARAMS, radius.lhs - radius.rhs, "mpmath", False)]}
+
+
+def prefactor_recipe() -> dict:
+    """(nu, eps) -> a from the short-memory series (numpy)."""
+    _, series = short_memory_prefactor()
+    return {"functions": [((nu, S.eps), series, "numpy", False)]}
+
 
 def calibration_functions():
-    """Generated (gamma_0, z, k_F, T_F) -> (mu_0, Ch_0) (mpmath)."""
-    from rayleigh_walker.theory.generated import onebounce_calibration
-    return onebounce_calibration()
-
-
-def linear_matrices():
-    """Generated (R, Omega, m, mu_0, Ch_0, k_F, T_F, kappa) -> (A_0, A_1) as nested lists (numpy back end)."""
-    from rayleigh_walker.theory.generated import corotating_matrices
-    return corotating_matrices("one-bounce", "numpy")
-
-
-def prefactor_function():
-    """Generated (nu, eps) -> a from the short-memory series (numpy)."""
-    from rayleigh_walker.theory.generated import onebounce_prefactor
-    return onebounce_prefactor()
+    """Generated (gamma_0, z, k_F, T_F) -> (mu_0, Ch_0) (mpmath), here (uncached: the model's defaults are built
+    with SymPy loaded; theory.paper_code gives the same through the cache)."""
+    return tuple(sp.lambdify(a, e, modules=m) for a, e, m, _ in calibration_recipe()["functions"])

@@ -92,10 +92,30 @@ def memory_kernel() -> sp.Matrix:
     return _force_trace()[1]
 
 
+#: the stated drop (SI): a drop of radius 0.4 mm in 20 cS silicone oil with the magnitudes of Oza et al. (2013)
+def _drop() -> dict:
+    import math
+    return {S.m: 2.54e-7, D: 1.99e-6, A: 2.48e-6, S.k_F: 2 * math.pi / 4.75e-3, S.T_F: 0.025, Me: 20.0,
+            S.kappa: 1e-6, g: 9.81}
+
+
+@lru_cache(maxsize=None)
 def model():
-    """The path-memory model as a PlanarModel (models/path_memory.py), the pipeline's input."""
-    from rayleigh_walker.theory.models import get
-    return get("path-memory")
+    """The path-memory model as a PlanarModel, the pipeline's input (the built-in 'path-memory' is this
+    object): m x'' + D x' = -m g grad h - kappa x with the derived memory integrand, at the stated drop."""
+    from rayleigh_walker.theory.models.planar import PlanarModel
+    drop = _drop()
+    return PlanarModel(
+        name="path-memory",
+        position=(x, y), velocity=(vx, vy),
+        acceleration=tuple((-S.kappa * c - D * v) / S.m for c, v in zip((x, y), (vx, vy))),
+        parameters={s: drop[s] for s in PARAMS},
+        memory=tuple(memory_kernel()), lagged=LAGGED, lag=sigma, weight=weight(),
+        description="the path-memory (integro-differential) model of Oza et al. (2013) in a harmonic well",
+        units="SI: m, s, kg",
+        latex_names={D: "D", A: "A", Me: r"\mathrm{Me}", S.kappa: r"\kappa", S.k_F: "k_F", S.T_F: "T_F",
+                     sigma: r"\sigma", xs: r"x(t-\sigma)", ys: r"y(t-\sigma)"},
+    )
 
 
 @lru_cache(maxsize=None)
@@ -753,3 +773,44 @@ def calibration():
     if len(sol) != 1:
         raise RuntimeError(f"calibration: no unique (D, A): {sol}")
     return {D: sp.simplify(sol[0][D]), A: sp.simplify(sol[0][A]), beta: betas[0]}
+
+
+# --- generated code: the recipe (theory.paper_code runs it through the cache) ------------------------------
+
+def functions_recipe() -> dict:
+    """What to generate for the numbers of the path-memory model (theory.paper_code.pathmemory names the
+    callables), numpy back end with scipy's Bessel functions; parameters in the order of PARAMS (m, D, A, k_F, T_F,
+    Me, kappa, g). Integrands come without their weight exp(-sigma/T_M) (numerics.pathmemory applies it).
+
+    groups(*p) -> (kappa_M, beta, chi); free_u(beta) -> u; threshold(*p) -> Me_W;
+    calibration(m, k_F, T_F, Me, V_0, T_V, g) -> (D, A);
+    orbit(sigma, R, Omega, *p) -> (radial force integrand, J_0 of the tangential J_0 form);
+    local(R, Omega, *p) -> (L_0 entries, L_1 entries); kernels(sigma, R, Omega, *p) -> (B_0 entries, M_d entries);
+    memory(dx, dy, *p) -> b; reduction(*p) -> (gamma_0, V_0, m_a, T_V, omega_M);
+    prefactor(u, beta) -> (rho_0, rho_2, delta_u)."""
+    P = PARAMS
+    gv = group_values()
+    cal = calibration()
+    (_, _, (fr, _)) = _orbit_trace()
+    arg = 2 * S.k_F * S.R * sp.sin(S.Omega * sigma / 2)
+    w = weight()
+    L0, L1, B0, Md = corotating_kernels()
+    dx, dy = sp.symbols("d_x d_y", real=True)
+    b = memory_kernel().subs({xs: x - dx, ys: y - dy}, simultaneous=True).applyfunc(sp.simplify)
+    red = rayleigh_reduction()
+    rho0, rho2, du = prefactor_series()
+    np_ = ["numpy", "scipy"]
+    fns = [
+        (P, [gv[kappa_M], gv[beta], gv[chi]], np_, False),
+        ((beta,), sp.sqrt(2 * beta - 1 - sp.sqrt(1 + 4 * beta)) / sp.sqrt(2), np_, False),
+        (P, walking_threshold().equation.rhs, np_, False),
+        ((S.m, S.k_F, S.T_F, Me, V_cal, T_V_cal, g), [cal[D], cal[A]], np_, False),
+        ((sigma, S.R, S.Omega) + P, [sp.simplify(fr / w), sp.besselj(0, arg)], np_, True),
+        ((S.R, S.Omega) + P, [list(L0), list(L1)], np_, False),
+        ((sigma, S.R, S.Omega) + P, [list(B0), list(Md)], np_, True),
+        ((dx, dy) + P, list(b), np_, True),
+        (P, [red["gamma_0"], red["V_0"], red["m_a"], red["T_V"], red["omega_M"]], np_, False),
+        ((u, beta), [rho0, rho2, du], np_, True),
+    ]
+    defaults = {str(k): float(v) for k, v in model().parameters.items()}
+    return {"functions": fns, "payload": {"defaults": defaults}}

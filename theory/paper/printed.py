@@ -173,6 +173,9 @@ def _rayleigh_forms() -> dict:
         "floquet-asymptotic": sp.Matrix([-2 * G + sp.I, sp.I, (sp.sqrt(2) - 1) * sp.I, -(sp.sqrt(2) - 1) * sp.I]),
         # Sec. III D: f_n^+ = n + sqrt(n + 1)
         "tones-order-n": sp.Lambda(sp.Symbol("n"), sp.Symbol("n") + sp.sqrt(sp.Symbol("n") + 1)),
+        # Sec. III D, Fig. 6(b): the measured f_2^+ and f_3^+ at the experiment's Gamma
+        "tones-measured": {"parameter": GAMMA_EXPERIMENT.value, "parameter_text": GAMMA_EXPERIMENT.text,
+                           "frequencies": (F2_PLUS.value, F3_PLUS.value)},
         # Sec. III B: Gamma_m (a printed value)
         "gamma-m-linear": sp.Rational(GAMMA_M.text),
     }

@@ -153,5 +153,20 @@ def truncation_error():
     return err, sp.series(err, S.z, 0, 6).removeO()
 
 
-# the numbers of the free speed (exact root, cubic truncation) are generated and cached: theory.generated
-from rayleigh_walker.theory.generated import exact_free_speed, truncated_free_speed  # noqa: E402,F401
+# --- generated code: the recipes (theory.paper_code runs them through the cache) ---------------------------
+
+def gamma0_recipe() -> dict:
+    """(Ch_0, k_F, T_F, mu_0) -> gamma_0 = Ch_0 k_F^2 T_F/2 - mu_0 (the derived form, with C h_0 = Ch_0), math."""
+    Ch_0 = sp.Symbol("Ch_0", positive=True)
+    g0 = derive()["gamma0"].rhs.subs(S.C, Ch_0 / S.h_0)
+    return {"functions": [((Ch_0, S.k_F, S.T_F, S.mu_0), g0, "math", False)]}
+
+
+def free_speed_recipe() -> dict:
+    """(V, C, h_0, k_F, T_F, mu_0) -> mu_0 V - C h_0 k_F J_1(k_F T_F V) (mpmath), the untruncated balance;
+    (C, h_0, k_F, T_F, mu_0) -> V_0 of the cubic truncation (math)."""
+    d = derive()
+    exact = d["free-speed-exact"].rhs - d["free-speed-exact"].lhs
+    v0 = d["free-speed"].rhs.subs(S.gamma_0, d["gamma0"].rhs)
+    args = (S.C, S.h_0, S.k_F, S.T_F, S.mu_0)
+    return {"functions": [((S.V,) + args, exact, "mpmath", False), (args, v0, "math", False)]}

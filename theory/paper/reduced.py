@@ -29,8 +29,9 @@ A_sym = sp.Symbol("A", positive=True)
 
 
 def _model():
-    from rayleigh_walker.theory.models import get
-    return get("rayleigh")
+    """The paper's model (the built-in 'rayleigh' is this object)."""
+    from rayleigh_walker.theory.paper.dimensionless import planar_model
+    return planar_model()
 
 
 def _taylor(expr, var, n):

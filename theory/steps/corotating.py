@@ -305,3 +305,12 @@ def _memory_derive(model: PlanarModel, sense: int, tr: Trace):
                     "linearisation (memory integrals)", sp.Eq(sp.Symbol("P"), P), premises=("corotating-matrix",))
     return mat, char
 
+
+
+def matrices_recipe(model: PlanarModel, sense: int = 1, backend: str = "numpy") -> dict:
+    """(R, Omega, *parameters) -> A_0 and -> A_d as nested lists (numpy with scipy's special functions, or
+    mpmath), for theory.compiled."""
+    mods = "mpmath" if backend == "mpmath" else ["numpy", "scipy"]
+    A0, Ad, _, _ = matrices(model, sense, closed=False)
+    args = (S.R, S.Omega) + model.symbols
+    return {"functions": [(args, A0.tolist(), mods, True), (args, Ad.tolist(), mods, True)]}

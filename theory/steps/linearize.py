@@ -13,6 +13,8 @@ from functools import lru_cache
 
 import numpy as np
 import sympy as sp
+
+from rayleigh_walker.theory.machinery.evaluate import matrix_4x4
 from sympy.simplify.fu import TR8
 
 from rayleigh_walker.theory.machinery import symbols as S
@@ -161,33 +163,22 @@ def trace_integral(model: PlanarModel, sense: int = 1):
     return sp.simplify(sp.integrate(A.trace(), (tau, 0, sp.pi / orb.get(Omega, Omega))))
 
 
-@lru_cache(maxsize=None)
-def lambdified_matrix(model: PlanarModel, sense: int = 1, backend: str = "numpy"):
-    """A(t, R, Omega, *parameters) -> array (..., 4, 4), generated; broadcasts over t (numpy back end)."""
+def trace_recipe(model: PlanarModel) -> dict:
+    """parameters -> int_0^{pi/Omega} tr A dt (trace_integral), math back end, for theory.compiled."""
+    return {"functions": [(model.symbols, trace_integral(model), "math", False)]}
+
+
+def inertial_recipe(model: PlanarModel, sense: int = 1) -> dict:
+    """(t, R, Omega, *parameters) -> the 8 entries of rows 2 and 4 of A(t), state (x_1, x_1', y_1, y_1'), numpy
+    with scipy's special functions (machinery.evaluate.matrix_4x4 assembles A(t) from them)."""
     J = jacobian(model, sense, reduce=False)
-    order = (0, 2, 1, 3)
-    entries = [[J[i, j] for j in order] for i in (0, 1)]
-    args = (tau, R, Omega) + model.symbols
-    fns = [[sp.lambdify(args, e, modules=["numpy", "scipy"] if backend == "numpy" else backend) for e in row]
-           for row in entries]
-    if backend == "mpmath":
-        import mpmath
+    entries = [J[i, j] for i in (0, 1) for j in (0, 2, 1, 3)]
+    return {"functions": [((tau, R, Omega) + model.symbols, entries, ["numpy", "scipy"], True)]}
 
-        def A_mp(t, Rv, Wv, *p):
-            out = mpmath.zeros(4, 4)
-            out[0, 1] = out[2, 3] = 1
-            for r, row in zip((1, 3), fns):
-                for c, f in enumerate(row):
-                    out[r, c] = f(t, Rv, Wv, *p)
-            return out
-        return A_mp
 
-    def A_np(t, Rv, Wv, *p):
-        t = np.asarray(t, float)
-        out = np.zeros(t.shape + (4, 4))
-        out[..., 0, 1] = out[..., 2, 3] = 1.0
-        for r, row in zip((1, 3), fns):
-            for c, f in enumerate(row):
-                out[..., r, c] = f(t, Rv, Wv, *p)
-        return out
-    return A_np
+@lru_cache(maxsize=None)
+def lambdified_matrix(model: PlanarModel, sense: int = 1):
+    """A(t, R, Omega, *parameters) -> array (..., 4, 4), generated here (inertial_recipe; theory.compiled gives
+    the same through the cache); broadcasts over t."""
+    ((args, exprs, modules, cse),) = inertial_recipe(model, sense)["functions"]
+    return matrix_4x4(sp.lambdify(args, exprs, modules=modules, cse=cse))

@@ -26,7 +26,7 @@ import sympy as sp
 from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.steps.corotating import characteristic, rotation_is_null
 from rayleigh_walker.theory.machinery.derived import Comparison, Derived, Trace, is_zero
-from rayleigh_walker.theory.generated import PAPER, paper_exponents, precision_for
+from rayleigh_walker.theory.machinery.evaluate import named_values
 from rayleigh_walker.theory.models.planar import ModelError, PlanarModel
 
 lam, mu = S.lam, S.mu
@@ -351,30 +351,71 @@ def _rate_derived(model, poly, printed) -> Derived:
                    ("characteristic-polynomial",))
 
 
-# --- generated numbers --------------------------------------------------------------------------------
+# --- generated numbers: the recipes (theory.compiled runs them through the cache) -------------------------
+
+def closed_form_recipe(model: PlanarModel) -> dict:
+    """Whether SymPy solves the characteristic polynomial in closed form: a model with one parameter, no delay
+    or memory, whose Q is a cubic with one real root and a pair for every parameter > 0 (Cardano). A property
+    of this step's result, not of a model's name: every model whose polynomial factors so gets the closed
+    forms (exponents, x(t) frequencies, the tone table, the cubic)."""
+    out = {"name": model.name, "closed_form": False, "reason": "", "modes": []}
+    try:
+        if model.has_memory:
+            raise ModelError(f"model {model.name!r} has a memory term: its characteristic function is not a "
+                             "polynomial")
+        parameter_of(model)
+        ok = cardano(model) is not None and one_real_and_a_pair(model)
+        if not ok:
+            raise ModelError("q^2/4 + p^3/27 changes sign: not one real root and a pair for every parameter > 0")
+    except (ModelError, RuntimeError) as err:
+        out["reason"] = str(err)
+        return {"payload": out}
+    out["closed_form"] = True
+    out["modes"] = [names(model)[g] for g in GENERIC]
+    return {"payload": out}
+
+
+def exponents_recipe(model: PlanarModel, backend: str) -> dict:
+    """parameter -> [mu of each mode] (Cardano), payload the mode names in that order."""
+    ex = exponents(model)
+    modes = list(ex)
+    return {"functions": [((parameter_of(model),), [ex[m] for m in modes], backend, False)], "payload": modes}
+
+
+def x_frequencies_recipe(model: PlanarModel, backend: str, sense: int = 1) -> dict:
+    """parameter -> [|s + Im lambda/Omega| of each mode], payload the mode names (see x_frequencies)."""
+    from rayleigh_walker.theory.steps.linearize import _orbit
+    par = parameter_of(model)
+    Wv = _orbit(model, sense).get(S.Omega, S.Omega)
+    c = cardano(model, sense)
+    nm = names(model)
+    lams = {"real": c["real"], "rotation": sp.Integer(0), "pair+": c["pair+"], "pair-": c["pair-"]}
+    return {"functions": [((par,), [sp.Abs(sense + sp.im(l / Wv)) for l in lams.values()], backend, False)],
+            "payload": [nm[g] for g in lams]}
+
+
+def cubic_recipe(model: PlanarModel) -> dict:
+    """(parameter -> the coefficients of Q, highest first; parameter -> the Routh-Hurwitz quantities), math."""
+    par = parameter_of(model)
+    Q = factored(model)
+    conds, _ = routh_hurwitz(model)
+    return {"functions": [((par,), [Q.coeff_monomial(lam**k) for k in (3, 2, 1, 0)], "math", False),
+                          ((par,), list(conds.values()), "math", False)]}
+
+
+def _generated(spec: dict):
+    """The callables of a recipe, generated here (uncached: theory.compiled caches the same recipes)."""
+    return [sp.lambdify(a, e, modules=m, cse=c) for a, e, m, c in spec["functions"]]
+
 
 @lru_cache(maxsize=None)
 def lambdified_exponents(model: PlanarModel, backend: str = "numpy"):
-    """parameter -> {mode: mu} generated from the exact roots (numpy: complex arrays; mpmath: mpc). The paper's
-    model goes through the cache (theory.generated.paper_exponents)."""
-    from rayleigh_walker.theory.models import get
-    if model.name == PAPER and model is get(PAPER):
-        return paper_exponents(backend)
-    par = parameter_of(model)
-    ex = exponents(model)
-    fns = {m: sp.lambdify(par, e, modules=backend) for m, e in ex.items()}
-    if backend == "numpy":
-        def f(g):
-            g = np.asarray(g, dtype=complex)
-            return {m: np.asarray(fn(g), dtype=complex) * np.ones_like(g) for m, fn in fns.items()}
-        return f
-    if backend == "mpmath":
-        def f(g, dps: int | None = None):
-            with mpmath.workdps(dps or precision_for(g)):
-                gm = mpmath.mpf(g)
-                return {m: mpmath.mpc(fn(gm)) for m, fn in fns.items()}
-        return f
-    raise ValueError(f"backend={backend!r}: allowed are 'numpy' and 'mpmath'")
+    """parameter -> {mode: mu} generated from the exact roots (numpy: complex arrays; mpmath: mpc)
+    (exponents_recipe; theory.compiled gives the same through the cache)."""
+    if backend not in ("numpy", "mpmath"):
+        raise ValueError(f"backend={backend!r}: allowed are 'numpy' and 'mpmath'")
+    spec = exponents_recipe(model, backend)
+    return named_values(_generated(spec)[0], spec["payload"], backend)
 
 
 @lru_cache(maxsize=None)
@@ -382,18 +423,8 @@ def x_frequencies(model: PlanarModel, backend: str = "numpy", sense: int = 1):
     """parameter -> {mode: frequency of x(t)} in units of the orbital frequency, |s + Im lambda/Omega|.
 
     A mode e^{lambda t} of the co-rotating perturbation appears in x(t) = Re(R e^{i s Omega t}(1 + w)) at
-    |s + Im lambda/Omega|: 1 for the real and rotation modes, 1 +- omega for the pair. The paper's model goes
-    through the cache (theory.generated.paper_x_frequencies)."""
-    from rayleigh_walker.theory.models import get
-    if model.name == PAPER and model is get(PAPER) and sense == 1:
-        from rayleigh_walker.theory.generated import paper_x_frequencies
-        return paper_x_frequencies(backend)
-    from rayleigh_walker.theory.steps.linearize import _orbit
-    par = parameter_of(model)
-    Wv = _orbit(model, sense).get(S.Omega, S.Omega)
-    c = cardano(model, sense)
-    nm = names(model)
-    lams = {"real": c["real"], "rotation": sp.Integer(0), "pair+": c["pair+"], "pair-": c["pair-"]}
-    exprs = {nm[g]: sp.Abs(sense + sp.im(l / Wv)) for g, l in lams.items()}
-    fns = {m: sp.lambdify(par, e, modules=backend) for m, e in exprs.items()}
-    return lambda g: {m: fn(g) for m, fn in fns.items()}
+    |s + Im lambda/Omega|: 1 for the real and rotation modes, 1 +- omega for the pair
+    (x_frequencies_recipe; theory.compiled gives the same through the cache)."""
+    spec = x_frequencies_recipe(model, backend, sense)
+    fn, modes = _generated(spec)[0], spec["payload"]
+    return lambda g: dict(zip(modes, fn(g)))

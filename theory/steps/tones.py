@@ -31,10 +31,10 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from rayleigh_walker.theory.paper import printed as P
 from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.steps.corotating import characteristic
 from rayleigh_walker.theory.machinery.derived import Comparison, Derived, Trace, is_zero
+from rayleigh_walker.theory.machinery.evaluate import tone_table as tone_table_evaluator
 from rayleigh_walker.theory.machinery.expansion import MODE_NAMES, combos as _combos, conj_combo, expand as _expand, name_roots, null_vector, origin, rotation_free_roots
 from rayleigh_walker.theory.models.planar import ModelError, PlanarModel
 from rayleigh_walker.theory.steps.roots import asymptotics, cardano, names, parameter_of
@@ -387,7 +387,7 @@ def tone_table(model: PlanarModel, N: int = 3):
 
 
 def tone_recipe(model, N: int, backend: str):
-    """(rows, None, None, spec): the tone table and the two functions to generate for it, lambdified in two
+    """(rows, spec): the tone table and the two functions to generate for it, lambdified in two
     stages: the exact roots s_k(parameter) (Cardano), then (|1 + Im s_m|, -Re s_m) as functions of the roots.
     Composed, this is frequency_expr and decay_expr of `tone_table` (compiling the roots once keeps it fast).
     spec is [(args, exprs, modules, cse)] for theory.codegen."""
@@ -398,25 +398,17 @@ def tone_recipe(model, N: int, backend: str):
     ls = sp.symbols("l_f l_p l_m")
     pairs = [sp.Tuple(*tone_rule(sum(mk * lk for mk, lk in zip(r["combination"][1:], ls)))) for r in rows]
     spec = [((par,), list(_root_exprs(model)[1:]), backend, False), (ls, pairs, backend, False)]
-    return rows, None, None, spec
+    return rows, spec
 
 
 def lambdified_tones(model: PlanarModel, N: int = 3, backend: str = "numpy"):
     """parameter -> [{order, combination, origin, frequency, decay, rotation}] sorted by order, then frequency.
 
-    numpy: the parameter a float, values floats; mpmath: values mpf at the current mpmath precision. The
-    paper's model goes through the cache (theory.generated.paper_tones), any other model is generated here."""
-    from rayleigh_walker.theory.generated import PAPER, paper_tones, tone_evaluator
-    if model.name == PAPER and model is _paper_model():
-        return paper_tones(N, backend)
-    rows, _, _, spec = tone_recipe(model, N, backend)
+    numpy: the parameter a float, values floats; mpmath: values mpf at the current mpmath precision. Generated
+    here from tone_recipe; theory.compiled gives the same through the cache."""
+    rows, spec = tone_recipe(model, N, backend)
     roots_fn, fns = (sp.lambdify(a, e, modules=m, cse=c) for a, e, m, c in spec)
-    return tone_evaluator(rows, roots_fn, fns, backend)
-
-
-def _paper_model():
-    from rayleigh_walker.theory.models import get
-    return get("rayleigh")
+    return tone_table_evaluator(rows, roots_fn, fns, backend)
 
 
 # --- asymptotic limits of each tone family --------------------------------------------------------
@@ -457,12 +449,18 @@ def family_limits(model: PlanarModel, N: int = 3):
     return {fam: _series_limits(model, (0,) + fam) for fam in fams}
 
 
-def paper_comparison(model: PlanarModel, g: float = P.GAMMA_EXPERIMENT.value, N: int = 3):
-    """At parameter g: the n lambda_+ family 1 + n omega and the tones nearest the paper's f_2^+ and f_3^+."""
+def paper_comparison(model: PlanarModel, g: float | None = None, N: int = 3):
+    """At parameter g (default: the parameter of the model's printed tones): the n lambda_+ family 1 + n omega
+    and the tones nearest the printed ones (the model's paper form 'tones-measured': {'parameter',
+    'parameter_text', 'frequencies'})."""
+    printed = (model.paper_forms or {}).get("tones-measured", {"parameter": None, "frequencies": ()})
+    g = printed["parameter"] if g is None else g
+    if g is None:
+        raise ModelError(f"model {model.name!r}: no printed tones to compare with; give the parameter value g")
     tones = [t for t in lambdified_tones(model, N, "numpy")(g) if not t["rotation"]]
     fam = {n: next(t["frequency"] for t in tones if t["combination"] == (0, 0, n, 0)) for n in range(1, N + 1)}
     nearest = []
-    for p in (P.F2_PLUS.value, P.F3_PLUS.value):
+    for p in printed["frequencies"]:
         t = min(tones, key=lambda t: abs(t["frequency"] - p))
         nearest.append({"paper": p, **t})
     return {"families": fam, "nearest": nearest}
@@ -593,12 +591,13 @@ def _families_derived(model, N, base, printed) -> Derived:
     paper_fn = sp.Matrix([printed(n) for n in range(1, N + 1)])
     inf = sp.Matrix([lim[(0, n, 0)]["large"]["frequency_limit"] for n in range(1, N + 1)])
     same_n = [n for n in range(1, N + 1) if sp.simplify(inf[n - 1] - paper_fn[n - 1]) == 0]
-    pc = paper_comparison(model, P.GAMMA_EXPERIMENT.value, N)
+    measured = model.paper_forms["tones-measured"]
+    pc = paper_comparison(model, measured["parameter"], N)
     near = "; ".join(f"nearest to {t['paper']:.3f}: {t['origin']} at {t['frequency']:.4f}" for t in pc["nearest"])
     detail = ("derived f_n = " + sp.sstr(sp.Tuple(*fam_f)) + " -> " + ", ".join(sp.sstr(v) for v in inf) + " = "
               + ", ".join(f"{float(v):.4f}" for v in inf)
               + "; printed n + sqrt(n+1) = " + ", ".join(f"{float(v):.4f}" for v in paper_fn)
-              + f"; at {par} = {P.GAMMA_EXPERIMENT.text}: " + ", ".join(f"{v:.4f}" for v in pc["families"].values())
+              + f"; at {par} = {measured['parameter_text']}: " + ", ".join(f"{v:.4f}" for v in pc["families"].values())
               + f" (limits agree at n = {same_n if same_n else 'none'}); {near}")
     tr.record("compare", detail, inf)
     return tr.done("tones-order-n", f"{model.name}: Sec. III D: f_n^+ = n + sqrt(n + 1), n = 2, 3 (Fig. 6(b))", eqn,
