@@ -194,15 +194,21 @@ walking threshold (path-memory: the orbits are then the non-walking ones, if any
 defaults: one-bounce and rayleigh, the paper's drop: T_F = {T_F} and lambda_F = {lambda_F} (k_F = 2 pi/lambda_F),
 D = {D} with rho = {rho:g} kg/m^3 (assumed: the paper gives no density), mu_0 and C h_0 such that
 T_V = m/gamma_0 = {T_V} and the exact free speed is {V}, kappa = m omega^2 with Gamma = 1/(omega T_V) =
-{Gamma}. path-memory: the drop of models/path_memory.py, {pm}. An option replaces that one number; the
+{Gamma}. path-memory: the stated drop of theory/paper/pathmemory.py, {pm}. An option replaces that one number; the
 others keep their defaults (nothing is recalibrated).
 """
 
 
 def _orbit_help() -> str:
+    """The orbit command's description, with the defaults read from the models (on --help only)."""
+    import math
+
+    from rayleigh_walker.theory import paper_code
     from rayleigh_walker.theory.paper import printed as P
-    pm = ("m = 2.54e-7 kg, drag D = 1.99e-6 kg/s, wave amplitude A = 2.48e-6 m, lambda_F = 4.75 mm, T_F = 0.025 s, "
-          "Me = 20, kappa = 1e-6 N/m, g = 9.81 m/s^2")
+    d = paper_code.pathmemory()["defaults"]
+    pm = (f"m = {d['m']:g} kg, drag D = {d['D']:g} kg/s, wave amplitude A = {d['A']:g} m, "
+          f"lambda_F = {2 * math.pi / d['k_F'] * 1e3:.4g} mm, T_F = {d['T_F']:g} s, Me = {d['Me']:g}, "
+          f"kappa = {d['kappa']:g} N/m, g = {d['g']:g} m/s^2")
     return ORBIT_HELP.format(T_F=P.T_F, lambda_F=P.LAMBDA_F, D=P.DROP_DIAMETER.text + " um", rho=P.ASSUMED_DENSITY,
                              T_V=f"{P.T_V.text} s", V=P.DROP_SPEED, Gamma=P.GAMMA_EXPERIMENT.text, pm=pm)
 
@@ -227,7 +233,13 @@ ORBIT_HELPS = {"--mass": "m", "--drag": "the drag coefficient (one-bounce: mu_0;
 
 def orbit_parser(sub):
     o = sub.add_parser("orbit", help="circular orbits of the one-bounce, Rayleigh or path-memory model (SI units)",
-                       formatter_class=argparse.RawDescriptionHelpFormatter, description=_orbit_help())
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    plain = o.format_help
+
+    def format_help():                  # the description reads the defaults only when help is printed
+        o.description = _orbit_help()
+        return plain()
+    o.format_help = format_help
     o.add_argument("--model", choices=["rayleigh", "one-bounce", "path-memory"], required=True,
                    help="one-bounce delay model, its Rayleigh reduction, or the path-memory model")
     for opt, dest, unit, models in ORBIT_OPTIONS:

@@ -56,7 +56,7 @@ def stable_orbit():
 
 def lab_acceleration(p):
     """(r, v, r_d) -> dV/dt of the delay model, from the generated right-hand side."""
-    f = ob.rhs("math")
+    f = nob.one_bounce_model().rhs("math")
     vals = p.values()
 
     def acc(r, v, rd):
@@ -65,7 +65,7 @@ def lab_acceleration(p):
 
 
 def delay_rhs(p):
-    f = ob.rhs("math")
+    f = nob.one_bounce_model().rhs("math")
     vals = p.values()
 
     def rhs(_t, s, sd):
@@ -95,7 +95,7 @@ def limit_acceleration(p):
 
 def test_force_is_minus_gradient_of_bessel_field_by_finite_differences():
     rng = np.random.default_rng(11)
-    f = ob.rhs("math")
+    f = nob.one_bounce_model().rhs("math")
     for _ in range(20):
         m, mu0, Ch0, kappa = 10 ** rng.uniform(-7, -5, 4)
         kF, TF = 10 ** rng.uniform(2, 4), rng.uniform(0.005, 0.05)
@@ -124,7 +124,7 @@ def test_force_is_minus_gradient_of_bessel_field_by_finite_differences():
 @settings(max_examples=25, deadline=None)
 @given(st.floats(-np.pi, np.pi), st.floats(0.1, 3.0), st.floats(-np.pi, np.pi), st.floats(-2.0, 2.0))
 def test_generated_rhs_is_rotation_equivariant(theta, chord_len, chord_angle, vscale):
-    f = ob.rhs("math")
+    f = nob.one_bounce_model().rhs("math")
     pars = (1.3e-7, 5e-5, 2.6e-9, 1322.0, 0.02, 8e-9)
     r = np.array([0.7e-3, -0.4e-3])
     rd = r - chord_len / pars[3] * np.array([math.cos(chord_angle), math.sin(chord_angle)])

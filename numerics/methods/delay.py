@@ -27,15 +27,6 @@ from typing import Callable
 import numpy as np
 from scipy.integrate import solve_ivp
 
-try:
-    # Private, and imported on purpose: scipy's public OdeSolution evaluates a step's interpolant through
-    # its own call (~3x slower in the delay RHS, where it runs at every stage), and the coefficients the
-    # monomial rewrite in _monomial_form needs exist only on these classes. If a scipy release moves or
-    # changes them, _dense_lookup falls back to the public interpolants (tests/test_delay.py compares both).
-    from scipy.integrate._ivp.rk import Dop853DenseOutput, RkDenseOutput
-except ImportError:                                # pragma: no cover - depends on the scipy release
-    Dop853DenseOutput = RkDenseOutput = None
-
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
 RTOL_MIN, RTOL_MAX = 1e-13, 1e-3
@@ -226,7 +217,7 @@ def _dense_lookup(sol) -> Callable[[float], np.ndarray]:
 
     bisect on the step times, then the step's interpolant; for the explicit Runge-Kutta methods
     (RK23, RK45, DOP853) the interpolant is first rewritten as one polynomial per step,
-    s = C^T (1, x, ..., x^d), x = (t - t_old)/h, evaluated by one power and one dot product
+    s = C^T (1, y, ..., y^7), y = (t - centre) 2/h (_monomial_form), evaluated by one power and one dot product
     (~3x faster than the interpolant's own call). Other methods use their interpolant.
     """
     ts = sol.ts.tolist()
@@ -238,54 +229,50 @@ def _dense_lookup(sol) -> Callable[[float], np.ndarray]:
             return interps[min(max(bisect_right(ts, t) - 1, 0), last)](t)
         return at
 
-    t_old, inv_h, coef, powers = mono
+    centre, inv_h, coef, powers = mono
 
     def at_mono(t):
         i = min(max(bisect_right(ts, t) - 1, 0), last)      # the step holding t, clamped to the interval
-        return ((t - t_old[i]) * inv_h[i]) ** powers @ coef[i]
+        return ((t - centre[i]) * inv_h[i]) ** powers @ coef[i]
     return at_mono
 
 
-def _monomial_form(interps):
-    """(t_old, 1/h, C, exponents) with s(t) = x**exponents @ C[i] on step i, x = (t - t_old)/h.
+#: interpolants that are one polynomial per step, of degree at most 7 (scipy's DOP853, RK45 and RK23 dense
+#: output); recognised by the class of the objects OdeSolution.interpolants holds, no private module imported
+POLYNOMIAL_INTERPOLANTS = ("Dop853DenseOutput", "RkDenseOutput")
+DEGREE = 7
 
-    Exact rewrites of scipy's Dop853DenseOutput and RkDenseOutput; None for other interpolants, or when
-    scipy no longer has those classes where they were.
+
+def _monomial_form(interps):
+    """(centre, 2/h, C, exponents) with s(t) = y**exponents @ C[i] on step i, y = (t - centre_i) 2/h_i in [-1, 1].
+
+    Each step's interpolant is a polynomial of degree <= 7 in t. Sampled through its public call at the 8
+    Chebyshev points of the step, it is interpolated exactly (in the Chebyshev basis, well conditioned) and
+    rewritten in monomials of y (numpy.polynomial.chebyshev). Hand-written because no public scipy interface
+    gives a step's polynomial coefficients, and the interpolant's own call is ~3x slower in the delay RHS,
+    where it runs at every stage. None for other interpolants (the lookup then calls them).
     """
-    if Dop853DenseOutput is None:
+    if not interps or not all(type(p).__name__ in POLYNOMIAL_INTERPOLANTS for p in interps):
         return None
-    if all(type(p) is Dop853DenseOutput for p in interps):
-        F = np.stack([p.F for p in interps])                  # (m, 7, n), nested form
-        poly = np.einsum("ji,min->mjn", _dop853_to_monomial(F.shape[1]), F)
-        poly[:, 0] += np.stack([p.y_old for p in interps])
-    elif all(type(p) is RkDenseOutput for p in interps):
-        Q = np.stack([p.h * p.Q for p in interps])             # (m, n, order+1): x^1..x^(o+1)
-        m, n, k = Q.shape
-        poly = np.zeros((m, k + 1, n))
-        poly[:, 1:] = Q.transpose(0, 2, 1)
-        poly[:, 0] = np.stack([p.y_old for p in interps])
-    else:
-        return None
-    t_old = [float(p.t_old) for p in interps]
-    inv_h = [1.0 / float(p.h) for p in interps]
-    return t_old, inv_h, poly, np.arange(poly.shape[1], dtype=float)
+    k = DEGREE + 1
+    y = -np.cos(np.pi * (np.arange(k) + 0.5) / k)                   # Chebyshev points in [-1, 1]
+    centre = np.array([0.5 * (p.t_old + p.t) for p in interps])
+    half = np.array([0.5 * (p.t - p.t_old) for p in interps])
+    vals = np.stack([p(c + y * hh) for p, c, hh in zip(interps, centre, half)])     # (m, n, k)
+    cheb = np.linalg.solve(np.polynomial.chebyshev.chebvander(y, DEGREE), vals.transpose(0, 2, 1))  # (m, k, n)
+    poly = np.einsum("ij,mjn->min", _cheb_to_monomial(k), cheb)
+    return centre.tolist(), (1.0 / half).tolist(), poly, np.arange(k, dtype=float)
 
 
 @functools.lru_cache(maxsize=None)
-def _dop853_to_monomial(k: int) -> np.ndarray:
-    """Matrix M (k+1, k): monomial coefficients of x^0..x^k = M @ F for scipy's nested DOP853
-    interpolant (y = 0; for i, F_i in enumerate(reversed(F)): y += F_i; y *= x or (1 - x))."""
-    poly = np.zeros((k + 2, k))                  # column i: the polynomial multiplying F_i
-    for i, j in enumerate(range(k - 1, -1, -1)):
-        poly[0, j] += 1.0
-        shifted = np.zeros_like(poly)
-        shifted[1:] = poly[:-1]
-        poly = shifted if i % 2 == 0 else poly - shifted
-    if np.any(poly[k + 1]):
-        raise AssertionError("DOP853 interpolant of unexpected degree")
-    poly = poly[:k + 1]
-    poly.setflags(write=False)
-    return poly
+def _cheb_to_monomial(k: int) -> np.ndarray:
+    """Matrix (k, k): monomial coefficients of y^0..y^(k-1) from Chebyshev coefficients T_0..T_(k-1)."""
+    M = np.zeros((k, k))
+    for j in range(k):
+        c = np.polynomial.chebyshev.cheb2poly(np.eye(k)[j])
+        M[:len(c), j] = c
+    M.setflags(write=False)
+    return M
 
 
 def _as_array_history(history) -> Callable[[float], np.ndarray]:

@@ -102,16 +102,8 @@ def polynomial_roots(cm, orbit: Orbit, values: dict, base_dps: int = 30) -> Stab
 
 def inertial_matrix(cm, sense: int, R: float, W: float, p):
     """t -> A(t) (numpy, (..., 4, 4)) of the inertial linearisation, state (x_1, x_1', y_1, y_1')."""
-    fn = cm.inertial(sense)
-
-    def A(t):
-        t = np.asarray(t, float)
-        out = np.zeros(t.shape + (4, 4))
-        out[..., 0, 1] = out[..., 2, 3] = 1.0
-        for k, v in enumerate(fn(t, R, W, *p)):
-            out[..., 1 if k < 4 else 3, k % 4] = v
-        return out
-    return A
+    A = cm.inertial_matrix(sense)
+    return lambda t: A(t, R, W, *p)
 
 
 def monodromy_check(cm, orbit: Orbit, values: dict, st: Stability) -> float:

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import lru_cache, cached_property
 
 import numpy as np
 
@@ -142,8 +142,9 @@ class PathMemoryParameters:
     def lambda_F(self) -> float:
         return 2 * math.pi / self.k_F
 
-    @property
+    @cached_property
     def groups(self) -> tuple:
+        """(kappa_M, beta, chi), evaluated once per parameter set (the dataclass is frozen)."""
         return tuple(float(v) for v in _fn()["groups"](*self.values()))
 
     @property
@@ -158,7 +159,7 @@ class PathMemoryParameters:
     def chi(self) -> float:
         return self.groups[2]
 
-    @property
+    @cached_property
     def Me_W(self) -> float:
         return float(_fn()["threshold"](*self.values()))
 
@@ -166,7 +167,7 @@ class PathMemoryParameters:
     def walking(self) -> bool:
         return self.beta > 2
 
-    @property
+    @cached_property
     def free_speed(self) -> float:
         """The exact free-walking speed [m/s] (closed form, derived); 0 below the walking threshold."""
         if not self.walking:

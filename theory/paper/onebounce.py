@@ -78,28 +78,6 @@ def wave_force():
     return _force_trace()[1]
 
 
-@lru_cache(maxsize=None)
-def model_equations():
-    """(dr/dt, dV/dt) = (V, (-kappa r - mu_0 V + F_wave)/m): the delay equation, derived force inside."""
-    F = wave_force()
-    acc = (-S.kappa * sp.Matrix([x, y]) - S.mu_0 * sp.Matrix([vx, vy]) + F) / S.m
-    return sp.Matrix([vx, vy, acc[0], acc[1]])
-
-
-@lru_cache(maxsize=None)
-def rhs(backend: str = "numpy"):
-    """Generated right-hand side f(x, y, v_x, v_y, x_d, y_d, m, mu_0, Ch_0, k_F, T_F, kappa) -> 4 derivatives.
-
-    backend: "numpy" or "math" (each with scipy's Bessel functions) or "mpmath". The chord
-    |Delta| -> 0 (a drop at rest on its last impact) is a removable singularity of the force
-    (J_1(k_F s)/s -> k_F/2, F -> 0) that the generated code does not remove: histories must move the
-    drop (|Delta| > 0), as every walking state does."""
-    mods = {"numpy": ["numpy", "scipy"], "math": ["math", "scipy"], "mpmath": "mpmath"}.get(backend)
-    if mods is None:
-        raise ValueError(f"backend={backend!r}: allowed: 'numpy', 'math', 'mpmath'")
-    return sp.lambdify(STATE + DELAYED + PARAMS, list(model_equations()), modules=mods, cse=True)
-
-
 # --- steady states ---------------------------------------------------------------------------
 
 def _half_angle(e):

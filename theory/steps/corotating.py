@@ -43,13 +43,18 @@ def _rot(angle):
     return sp.Matrix([[sp.cos(angle), -sp.sin(angle)], [sp.sin(angle), sp.cos(angle)]])
 
 
+def _frame(model: PlanarModel, sense: int) -> dict:
+    """The co-rotating substitution, written once: x -> q, v -> q' + s Omega J q."""
+    q, p = sp.Matrix([q1, q2]), sp.Matrix([p1, p2])
+    return dict(zip(model.position, q)) | dict(zip(model.velocity, p + sense * Omega * J2 * q))
+
+
 @lru_cache(maxsize=None)
 def equation(model: PlanarModel, sense: int):
     """The co-rotating residual q'' - (a(q, q' + s Omega J q; ...) - 2 s Omega J q' + Omega^2 q), in q, q', q'', q_d."""
     equivariance(model)
     q, p = sp.Matrix([q1, q2]), sp.Matrix([p1, p2])
-    vel = p + sense * Omega * J2 * q
-    sub = dict(zip(model.position, q)) | dict(zip(model.velocity, vel))
+    sub = _frame(model, sense)
     if model.has_delay:
         qd = _rot(-sense * Omega * model.delay) * sp.Matrix([qd1, qd2])
         sub |= dict(zip(model.delayed, qd))
@@ -62,8 +67,7 @@ def equation(model: PlanarModel, sense: int):
 @lru_cache(maxsize=None)
 def memory_integrand(model: PlanarModel, sense: int) -> sp.Matrix:
     """b in the co-rotating variables: q, q' + s Omega J q, and q_s -> Rot(-s Omega sigma) (q_s1, q_s2)."""
-    q, p = sp.Matrix([q1, q2]), sp.Matrix([p1, p2])
-    sub = dict(zip(model.position, q)) | dict(zip(model.velocity, p + sense * Omega * J2 * q))
+    sub = _frame(model, sense)
     sub |= dict(zip(model.lagged, _rot(-sense * Omega * model.lag) * sp.Matrix([qs1, qs2])))
     return sp.Matrix([b.subs(sub, simultaneous=True) for b in model.memory])
 
@@ -79,9 +83,8 @@ def memory_matrices(model: PlanarModel, sense: int):
     (local, integrand): the balances are local + integral of integrand * w."""
     q, p = [q1, q2], [p1, p2]
     xv = sp.Matrix([q1, q2])
-    loc = sp.Matrix([e.subs(dict(zip(model.position, xv)) | dict(zip(model.velocity, sp.Matrix(p) + sense * Omega * J2 * xv)),
-                            simultaneous=True) for e in model.acceleration]) - 2 * sense * Omega * J2 * sp.Matrix(p) \
-        + Omega**2 * xv
+    loc = sp.Matrix([e.subs(_frame(model, sense), simultaneous=True) for e in model.acceleration]) \
+        - 2 * sense * Omega * J2 * sp.Matrix(p) + Omega**2 * xv
     b = memory_integrand(model, sense)
     at = lambda M: M.subs(STEADY)
     L0, L1 = at(loc.jacobian(q)), at(loc.jacobian(p))
@@ -140,19 +143,15 @@ def characteristic_in_entries(model: PlanarModel, sense: int = 1, closed: bool =
         lg = model.lag
         I = lambda M: M.applyfunc(lambda e: sp.Integral(e * w, (lg, 0, sp.oo)) if e != 0 else sp.S.Zero)
         K = Md.applyfunc(lambda e: sp.Integral(e * w * sp.exp(-lam * lg), (lg, 0, sp.oo)) if e != 0 else sp.S.Zero)
-        sub = {}
-        for Ms, blk in ((M0s, L0 + I(B0)), (M1s, L1 + I(B1)), (Mds, K)):
-            for i in range(2):
-                for j in range(2):
-                    sub[Ms[i, j]] = blk[i, j]
-        return _generic_det(memory=True), sub
+        return _generic_det(memory=True), _entries(((M0s, L0 + I(B0)), (M1s, L1 + I(B1)), (Mds, K)))
     A0, Ad, _, _ = matrices(model, sense, closed)
-    sub = {}
-    for Ms, blk in ((M0s, A0[2:, :2]), (M1s, A0[2:, 2:]), (Mds, Ad[2:, :2])):
-        for i in range(2):
-            for j in range(2):
-                sub[Ms[i, j]] = blk[i, j]
+    sub = _entries(((M0s, A0[2:, :2]), (M1s, A0[2:, 2:]), (Mds, Ad[2:, :2])))
     return _generic_det(model.delay if model.has_delay else None), sub
+
+
+def _entries(pairs) -> dict:
+    """{entry symbol: its expression} for (symbol matrix, 2x2 block) pairs."""
+    return {Ms[i, j]: blk[i, j] for Ms, blk in pairs for i in range(2) for j in range(2)}
 
 
 @lru_cache(maxsize=None)
