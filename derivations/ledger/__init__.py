@@ -10,8 +10,13 @@ from __future__ import annotations
 
 
 def load() -> dict:
-    """Every claim, {id: Claim}: each ledger module registers its entries on import."""
-    from rayleigh_walker.derivations.ledger import (foundation, friction, onebounce, pathmemory,  # noqa: F401
-                                                    spectra, stability, transients)
+    """Every claim, {id: Claim}, in the order of the paper: each ledger module registers its entries on import."""
+    from rayleigh_walker.derivations.ledger import foundation  # noqa: F401  (the order of these imports is the
+    from rayleigh_walker.derivations.ledger import stability  # noqa: F401   order of the claims in the report)
+    from rayleigh_walker.derivations.ledger import transients  # noqa: F401
+    from rayleigh_walker.derivations.ledger import spectra  # noqa: F401
+    from rayleigh_walker.derivations.ledger import onebounce  # noqa: F401
+    from rayleigh_walker.derivations.ledger import friction  # noqa: F401
+    from rayleigh_walker.derivations.ledger import pathmemory  # noqa: F401
     from rayleigh_walker.derivations.ledger.claims import CLAIMS
     return CLAIMS
