@@ -1,7 +1,7 @@
 """Path-memory model: every circular orbit up to 3 lambda_F and its stability, against a plain reference; the
 integrator's cost per orbital period.
 
-1. The stated drop of theory/models/path_memory.py at Me = 40. The toolkit (`numerics.pathmemory.orbits`:
+1. The stated drop of theory/models/builtin/path_memory.py at Me = 40. The toolkit (`numerics.studies.pathmemory.orbits`:
    composite Gauss-Legendre memory integrals reduced to one period, a vectorised scan, Newton on both
    balances, then the characteristic roots by the argument principle) against a plain reference timed in
    the same run: the same radius grid, the tangential balance scanned in the orbital frequency and both
@@ -26,7 +26,7 @@ from scipy.optimize import brentq
 from rayleigh_walker.numerics.studies import pathmemory as PM
 
 ME = 40.0
-SCAN = 120             # frequency-grid points of the tangential scan, as numerics.pathmemory._u_roots
+SCAN = 120             # frequency-grid points of the tangential scan, as numerics.studies.pathmemory._u_roots
 
 
 def reference_orbits(p, r_max, per_wavelength=30, epsrel=1e-10):

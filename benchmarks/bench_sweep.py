@@ -5,7 +5,7 @@
 Two sweeps (issue 12): the Floquet exponents by the structured monodromy at 64 Gamma (geometric, 0.1 to
 1000: the cost of one grows like Gamma), and the convergence sweep of Fig. 4 (switch from r0 = 1.3, fit
 of the decay) on the ledger's grid, 40 Gamma from 0.05 to 50. Every run is checked to equal the serial result bit for bit. Times are wall times of the sweep
-call; a local pool (numerics.parallel.default_executor: fresh processes) is started inside the timed
+call; a local pool (numerics.methods.parallel.default_executor: fresh processes) is started inside the timed
 call (its start-up, ~0.5 s of imports per worker, is part of the cost), a Dask cluster
 is started before (its workers warmed by one task) and reused, as a running cluster would be. The
 machine's core count is printed: more workers than cores cannot speed anything up.

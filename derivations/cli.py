@@ -147,7 +147,7 @@ def build_parser() -> Parser:
     return p
 
 
-#: the commands that map work over many tasks (numerics.parallel): they take --workers and --scheduler
+#: the commands that map work over many tasks (numerics.methods.parallel): they take --workers and --scheduler
 SWEEPS = ("floquet", "reproduce")
 
 

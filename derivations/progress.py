@@ -6,7 +6,7 @@ terminal (a log file, a batch job). stdout is never written here, so JSON on std
     configure(quiet=..., force=...)          # the CLI, once
     with stages(["claim a", "claim b"], "reproduce") as step:
         step("claim a"); ...                 # one stage done per call after the first; the bar names the running one
-    with counter("floquet", n) as tick:      # a sweep: tick(done, total) is numerics.parallel's progress
+    with counter("floquet", n) as tick:      # a sweep: tick(done, total) is numerics.methods.parallel's progress
         map_tasks(fn, items, progress=tick)
 """
 from __future__ import annotations
@@ -60,7 +60,7 @@ def stages(names, desc: str):
 
 @contextmanager
 def counter(desc: str, total: int, unit: str = "task"):
-    """A bar for a sweep; yields `tick(done, total)` (the progress callback of numerics.parallel.map_tasks
+    """A bar for a sweep; yields `tick(done, total)` (the progress callback of numerics.methods.parallel.map_tasks
     and the sweeps), or None where progress is off."""
     if not enabled() or total < 1:
         yield None

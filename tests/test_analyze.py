@@ -149,7 +149,7 @@ def test_a_sense_without_orbit_is_reported():
 @pytest.mark.slow
 def test_every_builtin_model_analyses_at_its_defaults():
     for name in models.names():
-        if models.get(name).has_memory:            # the path memory: numerics.pathmemory (test_pathmemory.py)
+        if models.get(name).has_memory:            # the path memory: numerics.studies.pathmemory (test_pathmemory.py)
             with pytest.raises(ModelError, match="memory term"):
                 analyze(models.get(name))
             continue

@@ -1,4 +1,4 @@
-"""Zero counting by the argument principle (numerics.argument) against functions with known zeros."""
+"""Zero counting by the argument principle (numerics.methods.argument) against functions with known zeros."""
 import cmath
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The cache of generated code (theory.codegen): warm starts without SymPy, entries that cannot be trusted
+"""The cache of generated code (theory.machinery.codegen): warm starts without SymPy, entries that cannot be trusted
 rebuilt, the opt-outs honoured."""
 import json
 import os

@@ -20,7 +20,7 @@ def assert_sorted(z):
 
 def assert_all_roots_found(z, A0, A1, tau):
     """The roots found are all the roots right of the leftmost one (conjugates included), checked by an
-    independent count of the zeros of det M(lambda) with the argument principle (numerics.argument): in the
+    independent count of the zeros of det M(lambda) with the argument principle (numerics.methods.argument): in the
     box right of a line between the two leftmost real parts, up to the bound |lambda| <= |A0| + |A1| e^{-c tau}
     that every root with Re lambda >= c obeys, against the multiplicities of the roots found (each counted
     on a small circle, here a square, around it)."""

@@ -1,4 +1,4 @@
-"""Tests of numerics.delay: the method of steps against DDEs with closed-form solutions."""
+"""Tests of numerics.methods.delay: the method of steps against DDEs with closed-form solutions."""
 import time
 
 import numpy as np
@@ -245,7 +245,7 @@ def test_4000_intervals_4d():
 
 @pytest.mark.parametrize("method", ["DOP853", "RK45", "RK23"])
 def test_dense_lookup_equals_the_public_interpolant(method):
-    """The monomial rewrite of scipy's interpolants (numerics.delay._dense_lookup) against OdeSolution(t)."""
+    """The monomial rewrite of scipy's interpolants (numerics.methods.delay._dense_lookup) against OdeSolution(t)."""
     from scipy.integrate import solve_ivp
 
     from rayleigh_walker.numerics.methods.delay import _dense_lookup, _monomial_form

@@ -1,4 +1,4 @@
-"""Tests of the untruncated one-bounce delay model (theory.onebounce, numerics.onebounce).
+"""Tests of the untruncated one-bounce delay model (theory.paper.onebounce, numerics.studies.onebounce).
 
 Every derived result is checked against an independent computation written here: finite
 differences of scipy.special.j0 for the force, the circular-orbit forces written out with
@@ -74,7 +74,7 @@ def delay_rhs(p):
 
 
 def run_delay_model(p, history, t_max, t_eval, rtol):
-    """The delay model by the method of steps, one run (no error estimate), atol as numerics.onebounce."""
+    """The delay model by the method of steps, one run (no error estimate), atol as numerics.studies.onebounce."""
     V = p.V_free
     atol = np.array([rtol / p.k_F, rtol / p.k_F, rtol * V, rtol * V])
     return integrate_dde(delay_rhs(p), history, p.T_F, t_max, t_eval=t_eval, rtol=rtol, atol=atol,
@@ -145,7 +145,7 @@ def test_derive_free_speed_and_rayleigh_rotating_frame_agree():
     assert free.comparison.agrees
     assert "free-speed-exact" in free.premises
     # the pipeline's co-rotating step, which this model's linearisation uses, gives the paper's Floquet
-    # polynomial for the paper's model (harmonic balance of Eq. (5), theory.hill)
+    # polynomial for the paper's model (harmonic balance of Eq. (5), theory.steps.hill)
     from rayleigh_walker.theory.steps import corotating, hill
     from rayleigh_walker.theory.models import get
     paper_model = get("rayleigh")

@@ -1,4 +1,4 @@
-"""One map for every sweep (numerics.parallel): serial, local processes and a Dask cluster give the same
+"""One map for every sweep (numerics.methods.parallel): serial, local processes and a Dask cluster give the same
 results bit for bit, in order; a worker that dies costs its tasks a retry, not the sweep."""
 import os
 import re

@@ -11,7 +11,7 @@ import pytest
 from rayleigh_walker.numerics.studies import pathmemory as PM
 from rayleigh_walker.numerics.methods.argument import count_zeros
 
-DROP = PM.PathMemoryParameters.default            # the stated drop of theory/models/path_memory.py
+DROP = PM.PathMemoryParameters.default            # the stated drop of theory/models/builtin/path_memory.py
 
 
 # --- derivations ---------------------------------------------------------------------------------------
@@ -53,7 +53,7 @@ def test_free_speed_against_quadrature_of_the_balance(p):
 
 def test_below_the_walking_threshold_the_drop_does_not_walk():
     p = DROP()
-    assert p.Me_W == pytest.approx(3.84, abs=0.005)          # stated in models/path_memory.py to its digits
+    assert p.Me_W == pytest.approx(3.84, abs=0.005)          # stated in models/builtin/path_memory.py to its digits
     below = DROP(Me=0.99 * p.Me_W)
     assert below.free_speed == 0.0
     # no walking speed at all under quad: the balance is negative for every V > 0

@@ -15,10 +15,10 @@ LaTeX, srepr and the rendered steps; chirality; notes) as data, and, for each se
 callables the numerics need:
 
 * the closed-form orbit branches (parameters -> R, V), or the two balances (R, V, parameters) for the
-  root search of numerics.circular;
+  root search of numerics.methods.circular;
 * the entries of the co-rotating blocks and the characteristic polynomial's coefficients built from them
   (R, Omega, parameters), the matrices A_0, A_d and the delay;
-* the rotating-frame rows of the tone expansion (jets, R, Omega, parameters), for numerics.modeltones.
+* the rotating-frame rows of the tone expansion (jets, R, Omega, parameters), for numerics.methods.modeltones.
 
 The other steps are recipes of their own (methods of CompiledModel): the inertial A(t) (linearize), the
 right-hand side (the model), the co-rotating matrices (corotating), and, where SymPy finds them, the closed
@@ -73,7 +73,7 @@ def _spec(model):
     from rayleigh_walker.theory.steps.symmetry import equivariance
     if model.has_memory:
         raise ModelError(f"model {model.name!r} has a memory term: analyze covers ODE and delay models; its orbits and "
-                         f"stability: rayleigh-walker orbit --model {model.name} (numerics.pathmemory), its "
+                         f"stability: rayleigh-walker orbit --model {model.name} (numerics.studies.pathmemory), its "
                          f"derivations: rayleigh-walker derive {model.name}")
     equivariance(model)                           # a model that is not equivariant is refused here, by name
     equations, notes = derivations(model)

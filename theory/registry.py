@@ -100,7 +100,7 @@ def derive(name: str) -> list:
     return list(DERIVATIONS[name]().values())
 
 
-#: derivations that need nothing of the linearisation chain; derivations.equations runs them beside the rest.
+#: derivations that need nothing of the linearisation chain; derivations.report.equations runs them beside the rest.
 #: The path memory alone takes about as long as all the others (8 s of 16 s on one core), so it goes alone.
 INDEPENDENT = ("path-memory",)
 
@@ -123,5 +123,5 @@ def merge(got: dict) -> list:
 
 def all_results() -> list:
     """Every derived result, in the order of DERIVATIONS, each label once (in this process;
-    derivations.equations.all_equations runs the INDEPENDENT ones beside it)."""
+    derivations.report.equations.all_equations runs the INDEPENDENT ones beside it)."""
     return merge(derive_many(DERIVATIONS))

@@ -4,7 +4,7 @@ Holds `verdicts` (the policy), `claims` (the entry type and registry) and one mo
 the paper (foundation, stability, transients, spectra, onebounce, friction, pathmemory).
 
 May import: `rayleigh_walker.theory`, `rayleigh_walker.numerics` and this folder; never the CLI, the report
-or the figures (`derivations.report`, `derivations.cli`), which use it.
+or the figures (`derivations.report`, `derivations.cli`), which use them.
 """
 from __future__ import annotations
 

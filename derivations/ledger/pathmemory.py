@@ -3,7 +3,7 @@
 The runs they share (the calibrated path over memory, the orbit map of the stated drop, an unstable transient)
 are computed once, by `runs()`; `reproduce` starts them ahead on a second core (`start_ahead`).
 
-The calibrated path: the paper's drop (theory.paper: D = 600 um at the assumed density, lambda_F, T_F) with the
+The calibrated path: the paper's drop (theory.paper.printed: D = 600 um at the assumed density, lambda_F, T_F) with the
 path-memory drag D and wave amplitude A calibrated at each Me to the exact free speed V_0 = 10 mm/s and
 T_V = m/gamma_0 = 0.14 s (the paper's definition, gamma_0 of the low-memory expansion), in the well of the
 paper's Gamma = 1/(omega T_V) = 25.5 (omega^2 = kappa/m).
@@ -52,7 +52,7 @@ _AHEAD = parallel.Ahead()
 
 
 def start_ahead() -> None:
-    """Start `_compute` beside this process (numerics.parallel.Ahead); `runs()` collects it."""
+    """Start `_compute` beside this process (numerics.methods.parallel.Ahead); `runs()` collects it."""
     if runs.cache_info().currsize == 0:
         _AHEAD.start(_compute, None)
 
@@ -270,7 +270,7 @@ def _short_memory_stability():
               f"times faster. {sm.comparison.detail}"
               + (": the extra damping is beyond the Rayleigh reduction" if sm.comparison.agrees and
                  q7.rate > q7.rate_rayleigh else "")
-              + ". At high memory, the stated drop of models/path_memory.py: " + "; ".join(rows))
+              + ". At high memory, the stated drop of models/builtin/path_memory.py: " + "; ".join(rows))
     numbers = {"rate_M7": q7.rate, "rate_rayleigh_M7": q7.rate_rayleigh, "damping_ratio_M7": q7.rate / q7.rate_rayleigh}
     numbers |= {f"unstable_fraction_Me{int(Me)}": v for Me, v in unstable_frac.items() if v == v}
     tr = r["transient"]

@@ -110,7 +110,7 @@ def _fs():
     asym = roots.asymptotics(PM)["large"]["fast"]
     lead = sp.limit(asym / S.Gamma, S.Gamma, sp.oo)
     # Im mu_s = 1 exactly when lambda_s is real: Q has one real root and a pair for every Gamma > 0 (its
-    # discriminant term keeps its sign: Sturm count, theory.roots)
+    # discriminant term keeps its sign: Sturm count, theory.steps.roots)
     im_exact = roots.one_real_and_a_pair(PM)
     parts = (exact("Re mu_s ~ -2 Gamma as Gamma -> oo", lead == -2, f"derived lambda_s = {sp.sstr(asym)}"),
              exact("Im mu_s = 1 (2 pi f_s = 1 + i |Re mu_s|)", im_exact))

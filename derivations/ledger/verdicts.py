@@ -3,7 +3,7 @@
 1. Parts. A claim is made of one or more named parts. A part is either
    * numerical: it holds when |toolkit value - paper value| <= tolerance. The tolerance is the
      uncertainty the paper states for that value; where the paper states none, half a unit in the
-     last digit it printed (1.75 -> 0.005; `theory.paper.Printed`). A claim's entry may name another
+     last digit it printed (1.75 -> 0.005; `theory.paper.printed.Printed`). A claim's entry may name another
      tolerance, and then it must give the reason (`Tolerance.named`); or
    * exact: a derived form equals the printed one, or a derived statement holds for every parameter
      (symbolic), so it holds or it does not.

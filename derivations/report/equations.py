@@ -1,7 +1,7 @@
 """Every derived equation of the toolkit, the independent derivations computed beside the rest.
 
 `all_equations(executor)` derives theory.registry.INDEPENDENT (which need nothing of the linearisation
-chain) with numerics.parallel.ahead, on a second core or the executor the CLI set, while this process
+chain) with numerics.methods.parallel.ahead, on a second core or the executor the CLI set, while this process
 derives the chain; executor=None derives everything here. The results are the same objects either way
 (pickled back), in the order of theory.registry.DERIVATIONS.
 """

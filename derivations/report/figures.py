@@ -243,7 +243,7 @@ def fig6ab(folder, **_):
 MEMORY_GAMMAS = (1.06, paper.GAMMA_EXPERIMENT.value)
 MEMORY_TRANSIENT_EPS = (0.03, 0.1, 0.3)
 MEMORY_EPS = tuple(np.logspace(-5, np.log10(0.5), 16))
-#: what the figure computes, for numerics.memory.start_background (reproduce runs it ahead)
+#: what the figure computes, for numerics.studies.memory.start_background (reproduce runs it ahead)
 MEMORY_JOBS = [("sweep", (MEMORY_EPS, G)) for G in MEMORY_GAMMAS] + \
               [("transient", (e, MEMORY_GAMMAS[0])) for e in MEMORY_TRANSIENT_EPS]
 
@@ -374,7 +374,7 @@ def fig_pm_orbits(folder, **_):
     ax.set_xlim(0, 3)
     ax.set_ylim(0, 3)
     _finish(fig, ax, folder, "pathmemory_orbits.png", "Lambda = V_free / (lambda_F omega),  omega = sqrt(kappa/m)",
-            "R / lambda_F", "path memory, stated drop (models/path_memory.py): filled stable, open unstable")
+            "R / lambda_F", "path memory, stated drop (models/builtin/path_memory.py): filled stable, open unstable")
 
 
 @figure("pathmemory_transient.png")

@@ -63,7 +63,7 @@ def markdown(rows: list[dict]) -> str:
                                      ("id", "where", "paper", "paper_value", "toolkit_value", "verdict", "detail")) + " |")
     out += ["", "Findings: [findings.md](findings.md)", "",
             "Figures: " + ", ".join(f"[{n}](figures/{n})" for n in FIGURES), "",
-            "Run ahead on a second core while the claims above were evaluated (numerics.parallel.ahead): the "
+            "Run ahead on a second core while the claims above were evaluated (numerics.methods.parallel.ahead): the "
             "one-bounce memory sweeps and transients (onebounce_memory.json and its figure), and the path-memory "
             "runs (the calibrated path over Me, the orbit map of the stated drop at Me = "
             + ", ".join(f"{m:g}" for m in ledger_pathmemory.MAP_MEMORIES) + ", its unstable transient). "

@@ -1,6 +1,6 @@
 """Every circular orbit of a model at given parameter values: closed forms evaluated, or roots found and polished.
 
-The balances come from `theory.circular` (radial a_x + V^2/R = 0, tangential a_y = 0 at x = (R, 0),
+The balances come from `theory.steps.circular` (radial a_x + V^2/R = 0, tangential a_y = 0 at x = (R, 0),
 v = (0, s V)) as generated code (theory.compiled). Where SymPy solved them, each branch is evaluated at
 the values (mpmath) and kept when R, V are real and positive. Where it did not, or a branch is singular
 at the values (0/0):

@@ -14,7 +14,7 @@ requested (rtol, atol) and at (rtol, atol) * ref_factor (the reference). Both ar
 sample times; the difference estimates the error of the requested-tolerance run and bounds the
 error of the reference. The trajectory returned is the REFERENCE (the more accurate) run.
 
-Generic tool: NumPy/SciPy only (plus the one-line parameter checks of theory.validation).
+Generic tool: NumPy/SciPy only (plus the one-line parameter checks of theory.machinery.validation).
 """
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The tones of x(t) about an orbit of any model, from its generated rotating-frame rows (theory.compiled).
 
-The method is theory.tones' (the expansion in the co-rotating complex frame, order by order, by the
-recursion of theory.expansion); here every coefficient is a number. The rows' Taylor coefficients in the
+The method is theory.steps.tones' (the expansion in the co-rotating complex frame, order by order, by the
+recursion of theory.machinery.expansion); here every coefficient is a number. The rows' Taylor coefficients in the
 jets (w, w', w'', wb, wb', wb'') at the orbit are mpmath.diff's of the generated rows at `dps` digits, the
 exponents the roots of the characteristic polynomial (generated coefficients, mpmath polyroots), in
 units of the orbital frequency. A combination's amplitude counts as zero below 1e-30 of the largest at
@@ -76,7 +76,7 @@ def roots(cm, sense, R, W, p, dps=DPS):
 
 
 def expansion(cm, sense, R, W, p, N, dps=DPS):
-    """(lams, M_of, solution {n: {m: (F_w, F_wb, A, B)}}) at one orbit (theory.expansion.expand)."""
+    """(lams, M_of, solution {n: {m: (F_w, F_wb, A, B)}}) at one orbit (theory.machinery.expansion.expand)."""
     M_of, terms = operator(cm, sense, R, W, p, N, dps)
     with mpmath.workdps(dps):
         lams = (mpmath.mpc(0),) + roots(cm, sense, R, W, p, dps)

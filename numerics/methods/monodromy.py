@@ -64,7 +64,7 @@ def intervals_for(A, period: float) -> int:
 def propagators(A, period: float, n: int, rtol: float = 1e-13, atol: float = 1e-15):
     """Phi_j = U(t_j + h, t_j), j = 0..n-1, h = period/n, all integrated in one vectorised DOP853 call.
 
-    A(t) -> array (..., 4, 4), broadcasting over t (a generated matrix, theory.linearize)."""
+    A(t) -> array (..., 4, 4), broadcasting over t (a generated matrix, theory.steps.linearize)."""
     h = period / n
     tj = np.arange(n) * h
 

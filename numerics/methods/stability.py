@@ -127,7 +127,7 @@ def monodromy_check(cm, orbit: Orbit, values: dict, st: Stability) -> float:
 
 def delay_roots(cm, orbit: Orbit, values: dict, count: int = 5, dps: int = 30) -> Stability:
     """Rightmost roots of det(lambda I - A_0 - A_d e^{-lambda d}) (a delay model): pseudospectral candidates
-    (numerics.dde_spectrum), each polished on the mpmath determinant; the rotation root from 0."""
+    (numerics.methods.dde_spectrum), each polished on the mpmath determinant; the rotation root from 0."""
     from rayleigh_walker.numerics.methods.dde_spectrum import polish_roots, rightmost_roots
     p = cm.point(values)
     with mpmath.workdps(dps):

@@ -91,7 +91,7 @@ def exact_result(gamma: float) -> FloquetResult:
 def sweep(gammas, method: str = "monodromy", progress=None, executor=DEFAULT) -> dict:
     """Exponents over an array of Gamma: {mode: complex array}, modes continuous by construction
     (each point is matched to its exact twin). `progress(done, n)` is called as points finish.
-    executor: where the Gammas run (numerics.parallel.map_tasks: the default local pool, None for
+    executor: where the Gammas run (numerics.methods.parallel.map_tasks: the default local pool, None for
     serial, or any concurrent.futures.Executor such as a Dask cluster's); the results do not depend on it."""
     gammas = np.atleast_1d(np.asarray(gammas, float))
     if method not in ("monodromy", "exact"):

@@ -128,7 +128,7 @@ def sweep(deltas, Gamma: float, laws=LAWS) -> list[Comparison]:
 
 
 def shared_linear_roots(Gamma: float) -> float:
-    """Largest |difference| between each law's characteristic roots and the Rayleigh law's (numerics.stability),
+    """Largest |difference| between each law's characteristic roots and the Rayleigh law's (numerics.methods.stability),
     on the counter-clockwise orbit: zero up to round-off, because the matched laws share F(1) and F'(1)."""
     from rayleigh_walker.theory import compiled
     from rayleigh_walker.numerics.methods.circular import orbits

@@ -18,7 +18,7 @@ ORBIT = (1, 0, 0, 0)        # the neutral mode to first order: the circle itself
 
 
 def predicted_tones(gamma: float, order: int = 3) -> list[dict]:
-    """Harmonic-balance tones of x(t) at Gamma (theory.tones, mpmath digits sized to Gamma).
+    """Harmonic-balance tones of x(t) at Gamma (theory.steps.tones, mpmath digits sized to Gamma).
 
     Keeps the orbit itself ('orbit', combination (1, 0, 0, 0)) and every combination without a_0;
     the other a_0 rows repeat a lower-order tone with amplitude x a_0. Values are floats.

@@ -70,7 +70,7 @@ def _sweep_point(args):
 
 def memory_sweep(eps_values, Gamma: float, progress=None, executor=parallel.DEFAULT) -> list[SweepPoint]:
     """sweep_point for each eps (in (0, pi)); progress(done, total) as points finish. executor: where the
-    points run (numerics.parallel.map_tasks: the default local pool, None for serial, or any
+    points run (numerics.methods.parallel.map_tasks: the default local pool, None for serial, or any
     concurrent.futures.Executor); the results do not depend on it. Results are kept (see
     `start_background`)."""
     eps = tuple(finite_real("eps", e, positive=True) for e in np.atleast_1d(eps_values))
@@ -171,7 +171,7 @@ _BACKGROUND = parallel.Ahead()   # the job of start_background
 
 
 def _run_jobs(jobs):
-    for kind, args in jobs:          # a task of numerics.parallel: its sweeps run serially where it runs
+    for kind, args in jobs:          # a task of numerics.methods.parallel: its sweeps run serially where it runs
         if kind == "sweep":
             memory_sweep(*args)
         else:
@@ -181,7 +181,7 @@ def _run_jobs(jobs):
 
 def start_background(jobs) -> bool:
     """Compute `jobs` ([("sweep", (eps_values, Gamma)) or ("transient", (eps, Gamma))]) beside this process
-    (numerics.parallel.ahead: a second core, or the executor the CLI set) while this one goes on; the first
+    (numerics.methods.parallel.ahead: a second core, or the executor the CLI set) while this one goes on; the first
     later call of memory_sweep or transient_comparison waits for them and keeps their results. False when
     they are already pending."""
     return _BACKGROUND.start(_run_jobs, list(jobs))

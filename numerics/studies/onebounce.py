@@ -19,7 +19,7 @@ The paper gives T_F = 0.025 s, lambda_F = 4.75 mm, the drop diameter D = 600 um,
 T_V = 0.14 s and Gamma = 25.5 (Fig. 2(b)); it gives neither m, mu_0 nor C h_0. The mass is
 rho pi D^3/6 with rho = 950 kg/m^3 (20 cSt silicone oil; an assumption: the paper only gives the
 viscosity). mu_0 and C h_0 then follow from T_V = m/gamma_0 and an exact free speed V_0
-(`theory.onebounce.calibration`); kappa = m omega^2 with omega = 1/(Gamma T_V). Orbit radii, frequencies
+(`theory.paper.onebounce.calibration`); kappa = m omega^2 with omega = 1/(Gamma T_V). Orbit radii, frequencies
 and prefactors do not depend on rho (only the forces scale with m).
 """
 from __future__ import annotations
@@ -40,7 +40,7 @@ from rayleigh_walker.theory import compiled, paper_code
 from rayleigh_walker.theory.paper import printed as paper
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
-#: the paper's drop (theory.paper); the density is the toolkit's assumption, not a printed value
+#: the paper's drop (theory.paper.printed); the density is the toolkit's assumption, not a printed value
 PAPER = {"drop_diameter": paper.DROP_DIAMETER.si, "density": paper.ASSUMED_DENSITY, "T_V": paper.T_V.si,
          "V_0": paper.DROP_SPEED.si, "lambda_F": paper.LAMBDA_F.si, "T_F": paper.T_F.si,
          "Gamma": paper.GAMMA_EXPERIMENT.value}
@@ -257,7 +257,7 @@ def orbit_values(m, mu_0, Ch_0_, k_F, T_F, kappa, dps: int = 30):
 
 def orbit_mp(m, mu_0, Ch_0_, k_F, T_F, kappa, dps: int = 30):
     """(R, Omega, V) of the walking circular orbit for the given SI parameters (mpmath roots of the derived
-    relations, theory.onebounce.orbit_relations).
+    relations, theory.paper.onebounce.orbit_relations).
 
     Omega: the root in (0, pi/T_F) of kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2) (increasing in Omega,
     so unique). R: the root on the first lobe of the tangential balance, 2 k_F R sin(psi) in (0, j_{1,1})
@@ -327,8 +327,8 @@ def characteristic_determinant(params, dps: int = 30):
 def one_bounce_orbit(p: WalkerParameters, count: int = 5) -> Orbit:
     """The walking orbit of the delay model (derived balances, mpmath) and its rightmost roots.
 
-    The roots: pseudospectral candidates (numerics.dde_spectrum, double precision), each polished on
-    the determinant of the characteristic matrix at 30 digits (theory.onebounce); the matrices'
+    The roots: pseudospectral candidates (numerics.methods.dde_spectrum, double precision), each polished on
+    the determinant of the characteristic matrix at 30 digits (theory.paper.onebounce); the matrices'
     entries nearly cancel at small lambda, so double precision alone leaves the rotation mode at
     ~1e-8 Omega. root_residual records the largest |polished - candidate|/Omega."""
     det, (R_mp, W_mp) = characteristic_determinant(p.values())
@@ -414,14 +414,14 @@ def circle_history(R: float, Omega: float, phase: float = 0.0):
 
 
 def _rhs():
-    """The generated right-hand side of models/one_bounce.py for scalar arguments (math, scipy's Bessel
+    """The generated right-hand side of models/builtin/one_bounce.py for scalar arguments (math, scipy's Bessel
     function): the delay integrator calls it once per stage."""
     return one_bounce_model().rhs("math")
 
 
 def integrate(p: WalkerParameters, history, t_max: float, t_eval=None, rtol: float = 1e-9,
               error_estimate: bool = True, progress=None) -> DelayTrajectory:
-    """The delay model from `history` (t -> s for t <= 0) to t_max [s], method of steps (numerics.delay).
+    """The delay model from `history` (t -> s for t <= 0) to t_max [s], method of steps (numerics.methods.delay).
 
     error_estimate: also run at rtol x 1e-3 and report the difference (doubles the cost; with short
     delays each interval is often one step at either tolerance, and the estimate then says little).

@@ -1,7 +1,7 @@
 """The path-memory model in numbers: free walking, every circular orbit up to a radius, their stability, and
 an integrator for the integro-differential equation (SI units throughout).
 
-Everything evaluated here is generated code from theory.pathmemory (theory.generated.pathmemory): the groups,
+Everything evaluated here is generated code from theory.paper.pathmemory (theory.paper_code.pathmemory): the groups,
 the closed-form free speed, the orbit integrands, the co-rotating kernels and the memory kernel.
 
 Memory integrals on an orbit. On a circle the integrands are periodic in the lag sigma with the orbital
@@ -26,9 +26,9 @@ J_0 e^{-sigma/T_M}) (derived J_0 form) is scanned in the orbital speed for every
 (brentq); the roots of neighbouring radii are joined into branches, along which the radial balance
 kappa R = m R Omega^2 + F_r changes sign at the orbits, which are then polished by Newton's method on both
 balances. Stability: the characteristic function det C(lambda) of the co-rotating linearisation (derived,
-theory.corotating) is entire after the periodic reduction's factor is multiplied in; its zeros in the box
+theory.steps.corotating) is entire after the periodic reduction's factor is multiplied in; its zeros in the box
 Re lambda in [-(1 - ETA)/T_M, B], |Im lambda| <= B (B bounds every zero there) are counted by the argument
-principle (numerics.argument), located by bisecting the box and polished by Newton (scipy.optimize.newton).
+principle (numerics.methods.argument), located by bisecting the box and polished by Newton (scipy.optimize.newton).
 """
 from __future__ import annotations
 
@@ -102,14 +102,14 @@ class PathMemoryParameters:
 
     @classmethod
     def default(cls, **given) -> "PathMemoryParameters":
-        """The drop of models/path_memory.py (our choice, stated there), with `given` replacing some values."""
+        """The drop of models/builtin/path_memory.py (our choice, stated there), with `given` replacing some values."""
         d = _fn()["defaults"]
         return cls(**{**{n: d[n] for n in NAMES}, **given})
 
     @classmethod
     def calibrated(cls, Me: float, m: float, k_F: float, T_F: float, V_0: float, T_V: float, kappa: float,
                    g: float = 9.81) -> "PathMemoryParameters":
-        """D and A such that the exact free speed is V_0 and T_V = m/gamma_0 (theory.pathmemory.calibration)."""
+        """D and A such that the exact free speed is V_0 and T_V = m/gamma_0 (theory.paper.pathmemory.calibration)."""
         for n, v in (("memory", Me), ("V_0", V_0), ("T_V", T_V)):
             finite_real(n, v, positive=True)
         D, A = (float(v) for v in _fn()["calibration"](m, k_F, T_F, Me, V_0, T_V, g))
@@ -117,7 +117,7 @@ class PathMemoryParameters:
 
     @classmethod
     def paper_drop(cls, Me: float, Gamma: float | None = None) -> "PathMemoryParameters":
-        """The paper's drop (theory.paper: D = 600 um at the assumed density, lambda_F, T_F) calibrated to
+        """The paper's drop (theory.paper.printed: D = 600 um at the assumed density, lambda_F, T_F) calibrated to
         V_0 = 10 mm/s and T_V = 0.14 s, in a well of Gamma = 1/(omega T_V) (default the paper's 25.5)."""
         from rayleigh_walker.theory.paper import printed as P
         m = P.ASSUMED_DENSITY * math.pi * P.DROP_DIAMETER.si ** 3 / 6
@@ -629,7 +629,7 @@ def on_orbit(o: Orbit, radial_kick: float = 0.0):
 
 def measured_rate(traj: Trajectory, o: Orbit, skip_periods: float = 1.0):
     """The dominant exponent of r(t) - R after `skip_periods` orbital periods, by the matrix pencil
-    (numerics.spectral): (rate = Re lambda [1/s], |Im lambda| [rad/s]) of the fastest-growing (or slowest-
+    (numerics.methods.spectral): (rate = Re lambda [1/s], |Im lambda| [rad/s]) of the fastest-growing (or slowest-
     decaying) tone among those with at least 1% of the largest amplitude. A constant offset (the
     integrator's own orbit differs from the derived one by its error, O(h^4)) is not a tone of the
     perturbation and is left out."""
@@ -705,7 +705,7 @@ def orbit_map(memories, p: PathMemoryParameters | None = None, max_radius: float
               progress=None, executor=DEFAULT):
     """For each memory Me of `memories`: the branches of circular orbits of the drop p (default the stated one)
     up to max_radius, with kappa along them, and the stability at `points` radii of each branch (rows R,
-    Omega, kappa, stable, Re of the rightmost root). executor: where the memories run (numerics.parallel:
+    Omega, kappa, stable, Re of the rightmost root). executor: where the memories run (numerics.methods.parallel:
     DEFAULT, a local pool or what the CLI set; None, serial; or a Dask cluster's executor)."""
     from rayleigh_walker.numerics.methods.parallel import map_tasks
     base = PathMemoryParameters.default() if p is None else p

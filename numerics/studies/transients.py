@@ -432,7 +432,7 @@ def convergence_sweep(gammas, r0: float = 1.3, progress=None, upper: float = 3e-
     For each Gamma: `switch(r0, Gamma, t_max)` with t_max = `default_t_max(Gamma, |r0 - 1|, lower,
     t_factor)` (doubled up to `max_extensions` times if the window end is not reached), then
     `convergence_fit`. `progress(i, n)` is called after each Gamma (i = 1..n Gammas done).
-    executor: where the Gammas run (numerics.parallel.map_tasks: the default local pool, None for serial,
+    executor: where the Gammas run (numerics.methods.parallel.map_tasks: the default local pool, None for serial,
     or any concurrent.futures.Executor such as a Dask cluster's); the results do not depend on it.
 
     Returns a dict of arrays (one entry per Gamma, in the given order): "Gamma", "rate" (= 1/T_c),
@@ -461,7 +461,7 @@ def convergence_sweep(gammas, r0: float = 1.3, progress=None, upper: float = 3e-
                 rtol=rtol, atol=atol, method=method, max_extensions=max_extensions)
 
     t0 = time.perf_counter()
-    switch(q, float(g[0]), 1.0, method=method)   # the generated code on disk (theory.codegen) before the workers
+    switch(q, float(g[0]), 1.0, method=method)   # the generated code on disk (theory.machinery.codegen) before the workers
     # start: each loads it instead of deriving it at the same time as the others on a cold cache
     rows = map_tasks(partial(_sweep_one, **opts), [float(G) for G in g], executor, progress)
     for i, row in enumerate(rows):

@@ -16,7 +16,7 @@ directed from the last impact to the drop. Derived here:
 * free walking, Delta = V T_F: the same balance as the appendix's untruncated free speed
   (`propulsion`, free-speed-exact), compared symbolically;
 * circular orbits r = R (cos Omega t, sin Omega t): the pipeline's tangential and radial balances
-  (theory.circular, on the model of models/one_bounce.py) and, eliminating the Bessel factor between
+  (theory.steps.circular, on the model of models/builtin/one_bounce.py) and, eliminating the Bessel factor between
   them, the exact frequency relation kappa = m Omega^2 + mu_0 Omega tan(Omega T_F/2), which does not
   involve R (the chord from the last impact leans outward by Omega T_F/2, so the radial wave force is
   mu_0 V tan(Omega T_F/2));
@@ -25,7 +25,7 @@ directed from the last impact to the drop. Derived here:
   term is a wave-induced added mass m + mu_0 T_F/2 in the radial balance;
 * the calibration to the Rayleigh model: gamma_0 = m/T_V and the exact free speed V_0 fix mu_0 and
   Ch_0 once z = k_F V_0 T_F is known;
-* the linearisation about the orbit in the co-rotating frame: the pipeline's step (theory.corotating),
+* the linearisation about the orbit in the co-rotating frame: the pipeline's step (theory.steps.corotating),
   s' = A_0 s + A_1 s(t - T_F), s = (u, u'), whose characteristic roots lambda (Re < 0 except the rotation
   mode lambda = 0) decide stability. Only its delay term is particular to this model; the same step on
   the paper's model gives the Floquet polynomial lambda (lambda^3 + 2 Gamma lambda^2 + 4 lambda + 4 Gamma).
@@ -131,13 +131,13 @@ def model():
 @lru_cache(maxsize=None)
 def orbit_balances():
     """(trace, radial balance, tangential balance) of the counter-clockwise circular orbit, as forces, in
-    psi = Omega T_F/2: the pipeline's balances (theory.circular) with V = R Omega, times -m."""
+    psi = Omega T_F/2: the pipeline's balances (theory.steps.circular) with V = R Omega, times -m."""
     from rayleigh_walker.theory.steps.circular import balance
     tr, _ = _force_trace()
     tr = Trace(list(tr.steps))
     b = balance(model(), 1)
     tr.premise("circular orbit r = R (cos Omega t, sin Omega t) in the delay equation: the pipeline's radial and "
-               "tangential balances (theory.circular; equivariance proved by symmetry)", sp.Tuple(b.radial, b.tangential))
+               "tangential balances (theory.steps.circular; equivariance proved by symmetry)", sp.Tuple(b.radial, b.tangential))
     proj = sp.Matrix([-S.m * b.radial, -S.m * b.tangential]).subs(S.V, R * Omega).applyfunc(sp.expand)
     tr.record("project", "times -m: the residuals of m r'' + kappa r + mu_0 r' - F_wave = 0 on e_r and e_theta", proj)
     bal = tr.apply("substitute", "half angle psi = Omega T_F/2: |Delta| = 2 R sin(psi) (0 < Omega T_F < pi)",
@@ -226,7 +226,7 @@ def calibration():
     return {k: sp.simplify(v) for k, v in sol[0].items()}
 
 
-# --- linearisation in the rotating frame: the pipeline's co-rotating step (theory.corotating) ----------
+# --- linearisation in the rotating frame: the pipeline's co-rotating step (theory.steps.corotating) ----------
 
 # --- derivation entry ------------------------------------------------------------------------
 

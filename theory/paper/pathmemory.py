@@ -19,12 +19,12 @@ Parameters: m [kg], D [kg/s], A [m], k_F [1/m], T_F [s], Me (memory), kappa [N/m
   the Rayleigh form it is the paper's Eq. (2) with m -> m + m_a, and has the appendix's form
   gamma_0 V (1 - V^2/V_0^2); the next terms relative to the last kept ones are (5/6) u^2 (quintic over
   cubic) and Omega T_M (jerk over added mass on an orbit: the memory length over the curvature radius);
-* circular orbits: the pipeline's balances (theory.circular, on models/path_memory.py) as exact memory
+* circular orbits: the pipeline's balances (theory.steps.circular, on models/builtin/path_memory.py) as exact memory
   integrals in psi = Omega sigma/2, the tangential one integrated by parts to a J_0 form, whose straight-line
   limit is the free-walking balance;
 * the prefactor a = R omega/V_free (omega^2 = kappa/m) exactly, and as the low-memory series: its leading
   term is the added mass m_a/m of the radial force ("the radial term");
-* the co-rotating linearisation (the pipeline's step, theory.corotating, memory version): a transcendental
+* the co-rotating linearisation (the pipeline's step, theory.steps.corotating, memory version): a transcendental
   characteristic function with memory integrals, with the rotation root lambda = 0; and its short-memory
   limit against the characteristic polynomial of the Rayleigh reduction.
 """
@@ -351,7 +351,7 @@ def low_memory() -> dict[str, Derived]:
 
 
 def _paper_eq2(prem, Xs, Ys, Vx, Vy):
-    """Eq. (2)'s right-hand side (theory.model.dimensional_premise) with X(t), X'(t) -> plain symbols."""
+    """Eq. (2)'s right-hand side (theory.paper.dimensionless.dimensional_premise) with X(t), X'(t) -> plain symbols."""
     t = S.t
     from rayleigh_walker.theory.paper.dimensionless import X, Y
     sub = {X(t).diff(t): Vx, Y(t).diff(t): Vy}
@@ -420,7 +420,7 @@ def _orbit_trace():
     tr = Trace(list(tr.steps))
     b = balance(model(), 1)
     tr.premise("circular orbit x = R (cos Omega t, sin Omega t): the pipeline's radial and tangential balances "
-               "(theory.circular, memory model; equivariance proved by symmetry)", sp.Tuple(b.radial, b.tangential))
+               "(theory.steps.circular, memory model; equivariance proved by symmetry)", sp.Tuple(b.radial, b.tangential))
     integrands, loc = [], []
     for bal in (b.radial, b.tangential):
         terms = sp.Add.make_args(sp.expand(bal.subs(V, R * Omega)))
@@ -622,7 +622,7 @@ def _cached_reduction(acc):
 
 @lru_cache(maxsize=None)
 def corotating_kernels():
-    """(L_0, L_1, B_0(sigma), M_d(sigma)) of the path memory about the orbit (theory.corotating), the integrands
+    """(L_0, L_1, B_0(sigma), M_d(sigma)) of the path memory about the orbit (theory.steps.corotating), the integrands
     in the half-angle form (checked at 8 points each): the characteristic matrix is
     lambda^2 I - lambda L_1 - L_0 - integral B_0 w - integral M_d w e^{-lambda sigma}."""
     from rayleigh_walker.theory.steps.corotating import memory_matrices
@@ -717,7 +717,7 @@ def short_memory() -> Derived:
     MR = S.m + rayleigh_reduction()["m_a"]
     CRm = (MR * CR).applyfunc(lambda c: in_T_M(sp.simplify(c), 4))
     tr.record("substitute", "the Rayleigh reduction (m + m_a) x'' = -kappa x + gamma_0 v (1 - |v|^2/V_0^2) through the "
-              "pipeline (theory.corotating): (m + m_a)(lambda^2 I - lambda M_1 - M_0)", CRm)
+              "pipeline (theory.steps.corotating): (m + m_a)(lambda^2 I - lambda M_1 - M_0)", CRm)
     diff = (Cs - CRm).applyfunc(sp.expand)
     low = diff.applyfunc(lambda e: sp.expand(sum(e.coeff(dM, k) * dM**k for k in range(4))))
     through3 = all(is_zero(e) for e in low)
@@ -780,7 +780,7 @@ def calibration():
 def functions_recipe() -> dict:
     """What to generate for the numbers of the path-memory model (theory.paper_code.pathmemory names the
     callables), numpy back end with scipy's Bessel functions; parameters in the order of PARAMS (m, D, A, k_F, T_F,
-    Me, kappa, g). Integrands come without their weight exp(-sigma/T_M) (numerics.pathmemory applies it).
+    Me, kappa, g). Integrands come without their weight exp(-sigma/T_M) (numerics.studies.pathmemory applies it).
 
     groups(*p) -> (kappa_M, beta, chi); free_u(beta) -> u; threshold(*p) -> Me_W;
     calibration(m, k_F, T_F, Me, V_0, T_V, g) -> (D, A);

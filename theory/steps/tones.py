@@ -390,7 +390,7 @@ def tone_recipe(model, N: int, backend: str):
     """(rows, spec): the tone table and the two functions to generate for it, lambdified in two
     stages: the exact roots s_k(parameter) (Cardano), then (|1 + Im s_m|, -Re s_m) as functions of the roots.
     Composed, this is frequency_expr and decay_expr of `tone_table` (compiling the roots once keeps it fast).
-    spec is [(args, exprs, modules, cse)] for theory.codegen."""
+    spec is [(args, exprs, modules, cse)] for theory.machinery.codegen."""
     if backend not in ("numpy", "mpmath"):
         raise ValueError(f"backend={backend!r}: allowed are 'numpy' and 'mpmath'")
     par = parameter_of(model)

@@ -1,6 +1,6 @@
 """The appendix's untruncated one-bounce law as an ODE force (no delay), matched to the Rayleigh law.
 
-The appendix derives F_p = -mu_0 V + C h_0 k_F J_1(k_F V T_F) along V/|V| (theory.propulsion, with the
+The appendix derives F_p = -mu_0 V + C h_0 k_F J_1(k_F V T_F) along V/|V| (theory.paper.propulsion, with the
 chain-rule k_F) and truncates it to the Rayleigh form. Here it is kept whole: in the units of Eq. (3)
 (speeds in the free speed V_0, time in 1/omega), F(v) = B J_1(z v) - mu v with z = k_F V_0 T_F, and B,
 mu matched to Gamma v (1 - v^2) by the free speed and T_V (models/_friction.py). Defaults: the paper's

@@ -2,7 +2,7 @@
 
 For straight walking x(s) = V s the memory integral of the wave force is done in closed form,
 int_0^oo J_1(k_F V u) e^{-u/T_M} du = (1 - 1/sqrt(1 + (k_F V T_M)^2))/(k_F V), so the force along V/|V|
-is F(V) = (m g A/T_F) (1 - 1/sqrt(1 + (k_F V T_M)^2))/V - D V (theory.pathmemory derives it; here its form).
+is F(V) = (m g A/T_F) (1 - 1/sqrt(1 + (k_F V T_M)^2))/V - D V (theory.paper.pathmemory derives it; here its form).
 In the units of Eq. (3): F(v) = B (1 - 1/sqrt(1 + (z v)^2))/v - mu v with z = k_F V_0 T_M, B and mu
 matched to Gamma v (1 - v^2) by the free speed and T_V (models/_friction.py). Defaults: Gamma = 25.5 and
 z = k_F V_0 T_F Me with the paper's M = 7.

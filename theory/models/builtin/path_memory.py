@@ -2,7 +2,7 @@
 
     m x'' + D x' = -m g grad h - kappa x,   h = (A/T_F) integral_0^oo J_0(k_F |x - x(t - sigma)|) e^{-sigma/T_M} d sigma,
 
-T_M = T_F Me, with the wave force derived by SymPy (theory.pathmemory): x'' = -(D v + kappa x)/m +
+T_M = T_F Me, with the wave force derived by SymPy (theory.paper.pathmemory): x'' = -(D v + kappa x)/m +
 integral b(x, x(t - sigma)) e^{-sigma/T_M} d sigma, b = (g A k_F/T_F) J_1(k_F |d|) d/|d|, d = x - x(t - sigma).
 
 Defaults (our choice, stated): a drop of radius 0.4 mm in 20 cS silicone oil with the magnitudes of Oza et
