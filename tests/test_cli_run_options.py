@@ -6,7 +6,6 @@ import sys
 import pytest
 
 from rayleigh_walker.derivations import ledger
-from rayleigh_walker.derivations.ledger import claims
 from rayleigh_walker.derivations import cli
 from rayleigh_walker.derivations.report import write as report
 
@@ -52,7 +51,7 @@ def test_every_command_documents_the_run_options():
 
 def test_reproduce_shows_its_stages_with_progress(tmp_path, monkeypatch, capsys):
     everything = ledger.load()
-    monkeypatch.setattr(claims, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
+    monkeypatch.setattr(ledger, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
     monkeypatch.setattr(report, "FIGURES", {})
     monkeypatch.setattr(report, "MEMORY_JOBS", [])
     monkeypatch.setattr(report, "all_equations", lambda: [])

@@ -81,12 +81,12 @@ def test_a_local_worker_that_dies_costs_a_retry_not_the_sweep(tmp_path):
 
 
 def test_no_process_pool_outside_the_one_map():
-    """grep: numerics/parallel.py is the only place that makes processes for sweeps."""
+    """grep: numerics/methods/parallel.py is the only place that makes processes for sweeps."""
     pattern = re.compile(r"multiprocessing|ProcessPoolExecutor|\.Pool\(|os\.fork\(")
     offenders = []
     for folder in ("theory", "numerics", "derivations", "api"):
         for path in (ROOT / folder).rglob("*.py"):
-            if path == ROOT / "numerics" / "parallel.py":
+            if path == ROOT / "numerics" / "methods" / "parallel.py":
                 continue
             for i, line in enumerate(path.read_text().splitlines(), 1):
                 if pattern.search(line):

@@ -291,7 +291,8 @@ def test_derive_labels_step_kinds_and_premises():
 
 def test_theory_module_does_not_import_numerics():
     # speed is measured by benchmarks/bench_derive.py, never asserted here
-    code = ("import sys; from rayleigh_walker.theory import reduced, tones; from rayleigh_walker.theory.models import get; "
+    code = ("import sys; from rayleigh_walker.theory.paper import reduced; from rayleigh_walker.theory.steps import tones; "
+            "from rayleigh_walker.theory.models import get; "
             "tones.derive(get('rayleigh')); reduced.derive(); "
             "print(any(m.startswith('rayleigh_walker.numerics') for m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()

@@ -1,4 +1,4 @@
-"""The verdict policy (derivations/verdicts.py) and every claim's verdict, pinned.
+"""The verdict policy (derivations/ledger/verdicts.py) and every claim's verdict, pinned.
 
 A change of the code that changes a verdict fails `test_claim_verdict[<id>]`, which says which verdict
 moved; update EXPECTED only with the reason in the commit message and the issue note.
@@ -173,7 +173,7 @@ def test_forced_check_failure_gives_check_failed_and_exit_1(tmp_path, monkeypatc
     from rayleigh_walker.derivations.ledger import foundation as ledger_foundation
     from rayleigh_walker.derivations.report import write as report
     everything = ledger.load()
-    monkeypatch.setattr(claims, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
+    monkeypatch.setattr(ledger, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
     monkeypatch.setattr(ledger_foundation, "reduction_error", lambda: math.inf)
     monkeypatch.setattr(report, "FIGURES", {})
     monkeypatch.setattr(report, "MEMORY_JOBS", [])
