@@ -17,13 +17,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from rayleigh_walker.numerics.methods import circular as NC
+from rayleigh_walker.numerics.methods import memory_orbits as MO
 from rayleigh_walker.numerics.methods import modeltones
 from rayleigh_walker.numerics.methods import stability as ST
 from rayleigh_walker.theory import compiled as C
 from rayleigh_walker.theory.machinery import latex
 from rayleigh_walker.theory.machinery.validation import ModelError
 
-MAX_ORDER = 6
+from rayleigh_walker.theory.machinery.expansion import MAX_ORDER  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -62,6 +63,15 @@ class OrbitResult:
                "stable": bool(st.stable), "rotation_root": st.rotation,
                "floquet_exponents": [{"re": m.real, "im": m.imag} for m in st.exponents],
                "checks": {"monodromy": st.monodromy_error, "rotation_eigenvector": st.rotation_alignment}}
+        right = st.details.get("rightmost", st.rightmost() if st.nonrotation else None)
+        out["rightmost_root"] = None if right is None else {"re": right.real, "im": right.imag}
+        if "box" in st.details:                    # a memory model: the zeros counted in a box
+            left, re_max, im_min, im_max = st.details["box"]
+            out["box"] = {"re_min": left, "re_max": re_max, "im_min": im_min, "im_max": im_max,
+                          "bound": st.details["bound"]}
+            out["neutral_roots"] = [{"re": st.roots[i].real, "im": st.roots[i].imag} for i in st.details["neutral"]]
+            out["wobble_frequency"] = st.details["wobble_frequency"]
+            out["unstable_count"] = st.details["unstable_count"]
         if self.tones:
             out["tones"] = [{"frequency": t["frequency"], "decay": t["decay"], "order": t["order"],
                              "origin": t["origin"]} for t in self.tones if not t["rotation"]]
@@ -81,7 +91,9 @@ class Analysis:
     notes: tuple = field(default_factory=tuple)
 
     def as_json(self) -> dict:
-        return {"model": self.model.name, "chiral": self.chiral,
+        extra = {"translation_invariant": self.model.payload["memory"]["translation_invariant"]} \
+            if self.model.has_memory else {}
+        return {"model": self.model.name, "chiral": self.chiral, **extra,
                 "parameters": {n: float(v) for n, v in self.values.items()},
                 "orbits": [o.as_json() for o in self.orbits],
                 "equations": [{"label": d.label, "latex": d.latex(), "sympy": d.sympy} for d in self.equations],
@@ -143,13 +155,16 @@ def compile_model(model) -> C.CompiledModel:
     return C.of_model(model)
 
 
-def analyze(model, order: int = 3, check: bool = True, **values) -> Analysis:
+def analyze(model, order: int = 3, check: bool = True, max_radius: float | None = None, **values) -> Analysis:
     """The whole analysis of `model` (a PlanarModel, or a compiled one) at the parameter values given by name
-    (the rest: the defaults)."""
+    (the rest: the defaults). max_radius: for a memory model, the largest orbit radius sought (default: the
+    model's search radius)."""
     if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= MAX_ORDER:
         raise ModelError(f"order={order!r}: allowed: a whole number from 1 to {MAX_ORDER}")
     cm = model if isinstance(model, C.CompiledModel) else compile_model(_planar(model))
     vals = cm.values(**values)
+    if cm.has_memory:
+        return _analyze_memory(cm, vals, order, max_radius)
     results = []
     for o in NC.orbits(cm, vals, dps=60):
         st = ST.stability(cm, o, vals, check=check)
@@ -164,6 +179,23 @@ def analyze(model, order: int = 3, check: bool = True, **values) -> Analysis:
         results.append(OrbitResult(o, st, tt, why))
     eqs = tuple(Equation(e["label"], e["paper"], e["latex"], e["sympy"], e["steps"]) for e in cm.equations)
     return Analysis(cm, vals, cm.chiral, eqs, tuple(results), order, tuple(cm.notes))
+
+
+def _analyze_memory(cm, vals: dict, order: int, max_radius) -> Analysis:
+    """A memory model: orbits from the memory integrals, stability from the zeros of its characteristic function
+    (numerics.methods.memory_orbits)."""
+    found, notes = MO.analysis(cm, vals, max_radius)
+    results = []
+    for o in found:
+        orbit = NC.Orbit(o.sense, o.radius, o.speed, o.orbital_frequency, False)
+        st = ST.Stability(o.roots, o.rotation, bool(o.stable), MO.exponents(o), 16, 1e-14 * o.orbital_frequency,
+                          o.alignment, None, {"box": o.box, "bound": o.bound, "neutral": o.neutral,
+                                              "unstable_count": o.unstable_count, "rightmost": o.rightmost,
+                                              "wobble_frequency": None if o.rightmost is None or o.rightmost.imag == 0
+                                              else abs(o.rightmost.imag + o.sense * o.orbital_frequency)})
+        results.append(OrbitResult(orbit, st, (), "the tone expansion is for ODE models"))
+    eqs = tuple(Equation(e["label"], e["paper"], e["latex"], e["sympy"], e["steps"]) for e in cm.equations)
+    return Analysis(cm, vals, cm.chiral, eqs, tuple(results), order, tuple(cm.notes) + tuple(notes))
 
 
 def _planar(model):

@@ -261,6 +261,12 @@ co-rotating frame and its characteristic polynomial; the characteristic roots at
 the parameters, the rotation root identified by its eigenvector, stability, Floquet exponents and a
 numerical monodromy of the inertial A(t) as the independent check; the tones of x(t) to order N.
 
+A model with a memory term (x'' = a + integral b(x, v, x(t - sigma)) w(sigma) d sigma, w = c e^{{-alpha sigma}}):
+the orbits with radius up to --max-radius and speeds in the model's search range, from the balances' memory
+integrals reduced exactly to one period; stability from the zeros of the co-rotating characteristic function,
+counted by the argument principle in a stated box (`box`: no zero right of it has |s| > bound) and polished;
+the neutral roots (the rotation, and the translations +-i Omega for a translation-invariant model) named.
+
 conventions:
   units       the model's own (the paper's model: time 1/omega, lengths V_0/omega).
   sense       +1 counter-clockwise, -1 clockwise.
@@ -273,7 +279,9 @@ conventions:
 built-in models: {models}
 output (--json): {{"model", "chiral", "parameters", "orbits": [{{"sense", "radius", "speed",
   "orbital_frequency", "characteristic_roots": [{{"re", "im"}}], "stable", "rotation_root",
-  "floquet_exponents", "checks", "tones"}}], "equations": [{{"label", "latex", "sympy"}}], "notes"}}.
+  "floquet_exponents", "checks", "rightmost_root", "tones"}}], "equations": [{{"label", "latex", "sympy"}}],
+  "notes"}}; a memory model adds "translation_invariant" and, per orbit, "box", "neutral_roots",
+  "wobble_frequency" (|Im s + sense Omega| of a complex rightmost root: the inertial frame) and "unstable_count".
 """
 
 
@@ -292,6 +300,9 @@ def analyze_parser(sub):
     a.add_argument("--json", action="store_true", help="print JSON (see above)")
     a.add_argument("--steps", action="store_true", help="print every derivation step by step")
     a.add_argument("--latex", metavar="FILE", help="write a standalone LaTeX document of the derived equations")
+    a.add_argument("--max-radius", type=float, metavar="R",
+                   help="a memory model: the largest orbit radius sought, in the model's units, > 0 (default: the "
+                        "model's search radius)")
 
 
 def _assignments(items) -> dict:
@@ -319,7 +330,10 @@ def cmd_analyze(args) -> int:
     cm = compiled.builtin(args.model) if args.model else compiled.from_file(args.model_file)
     cm.values(**given)                         # names and values checked before anything is evaluated
     from rayleigh_walker.derivations.analysis import analyze
-    res = analyze(cm, order=args.order, **given)
+    if args.max_radius is not None:
+        from rayleigh_walker.theory.machinery.validation import finite_real
+        finite_real("max-radius", args.max_radius, positive=True)
+    res = analyze(cm, order=args.order, max_radius=args.max_radius, **given)
     if args.latex:
         _atomic_write("--latex", args.latex, res.latex_document())
     if args.json:
@@ -340,7 +354,7 @@ GAMMA_T_MAX = 1e6                 # transient/spectrum: Gamma * t-max (the numbe
 RTOL = (1e-13, 1e-3)
 INITIAL_MAX = 1e3                 # |x|, |y|, |vx|, |vy| in units of V_0/omega and V_0
 SPECTRUM_WINDOW_MAX = 1e4         # t-max - t-min; the pencil decimates to 2000 samples anyway
-ORDER_MAX = 6                     # harmonic-balance order: order 6 takes ~10 s, order 12 minutes
+from rayleigh_walker.theory.machinery.expansion import MAX_ORDER as ORDER_MAX  # noqa: E402  (no SymPy)
 
 
 def _bounded(name, lo, hi, why=""):

@@ -149,9 +149,9 @@ def test_a_sense_without_orbit_is_reported():
 @pytest.mark.slow
 def test_every_builtin_model_analyses_at_its_defaults():
     for name in models.names():
-        if models.get(name).has_memory:            # the path memory: numerics.studies.pathmemory (test_pathmemory.py)
-            with pytest.raises(ModelError, match="memory term"):
-                analyze(models.get(name))
+        if models.get(name).has_memory:            # analysed since issue 19; at its default Me = 20 the orbit of
+            res = analyze(models.get(name))        # the stated drop is unstable (test_memory_analyze.py compares
+            assert res.orbits and all(isinstance(o.stability.stable, bool) for o in res.orbits)   # with the study)
             continue
         res = analyze(models.get(name))
         assert res.orbits, name

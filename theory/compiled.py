@@ -47,7 +47,10 @@ def derivations(model):
         for d in corotating.derive(model, s).values():
             out.append(d if s == 1 else Derived(f"{d.label} (sense -1)", d.paper, d.equation, d.steps, d.comparison,
                                                 d.premises))
-    if not model.has_delay:
+    if model.has_memory:
+        notes.append("inertial linearisation and energy balance: not written out for a memory model (the co-rotating "
+                     "characteristic function is its stability step)")
+    if not model.has_delay and not model.has_memory:
         polynomial = all(a.is_polynomial(*model.state) for a in model.acceleration)
         if polynomial or linearize._orbit(model, 1):
             try:
@@ -71,14 +74,10 @@ def _spec(model):
     from rayleigh_walker.theory.steps import circular, corotating, linearize, symmetry, tones
     from rayleigh_walker.theory.machinery import symbols as S
     from rayleigh_walker.theory.steps.symmetry import equivariance
-    if model.has_memory:
-        raise ModelError(f"model {model.name!r} has a memory term: analyze covers ODE and delay models; its orbits and "
-                         f"stability: rayleigh-walker orbit --model {model.name} (numerics.studies.pathmemory), its "
-                         f"derivations: rayleigh-walker derive {model.name}")
     equivariance(model)                           # a model that is not equivariant is refused here, by name
     equations, notes = derivations(model)
     fns, payload = [], {"name": model.name, "units": model.units, "description": model.description,
-                        "latex": model.latex(), "has_delay": model.has_delay,
+                        "latex": model.latex(), "has_delay": model.has_delay, "has_memory": model.has_memory,
                         "parameters": [[s.name, float(v), bool(s.is_positive), bool(s.is_nonnegative)]
                                        for s, v in model.parameters.items()],
                         "search": {k: list(v) for k, v in model.search.items()},
@@ -92,6 +91,9 @@ def _spec(model):
         return len(fns) - 1
 
     pars = model.symbols
+    if model.has_memory:
+        _memory_spec(model, add, payload)
+        return {"functions": fns, "payload": payload}
     for b in circular.balances(model):
         s = b.sense
         entry = {"tangential_has_R": bool(b.tangential.has(S.R))}
@@ -124,6 +126,39 @@ def _spec(model):
                 entry["rows_error"] = str(err)
         payload["senses"][str(s)] = entry
     return {"functions": fns, "payload": payload}
+
+
+def _memory_spec(model, add, payload) -> None:
+    """The generated code of a memory model's orbits and stability (numerics.methods.memory), per sense:
+
+    balance_local (R, V, *p) -> (radial, tangential) local parts of the balances (a_x + V^2/R, a_y on the circle);
+    balance_integrand (sigma, R, V, *p) -> the memory integrand b on the circle, lagged position included;
+    local (R, Omega, *p) -> (L_0, L_1) entries, and kernels (sigma, R, Omega, *p) -> (B_0, B_1, M_d) entries of
+    the co-rotating linearisation (theory.steps.corotating.memory_matrices); the weight c e^{-alpha sigma}
+    (rate, coefficient). `periodic`: b depends on sigma only through the lagged position, so on an orbit every
+    integrand has the period 2 pi/Omega in sigma."""
+    import sympy as sp
+
+    from rayleigh_walker.theory.machinery import symbols as S
+    from rayleigh_walker.theory.steps import circular, corotating
+    from rayleigh_walker.theory.steps.symmetry import translation_invariant as symmetry_translation
+    pars, lag = model.symbols, model.lag
+    rate, coef = corotating.exponential_weight(model)
+    np_ = ["numpy", "scipy"]
+    payload["memory"] = {"rate": add(pars, rate, "math", False), "coefficient": add(pars, coef, "math", False),
+                         "periodic": not any(b.has(lag) for b in model.memory), "lag": str(lag),
+                         "translation_invariant": symmetry_translation(model)}
+    for s in (1, -1):
+        sub = circular.on_circle(model, s)
+        ax, ay = (a.subs(sub, simultaneous=True) for a in model.acceleration)
+        integrand = [sp.simplify(b.subs(sub, simultaneous=True)) for b in model.memory]
+        L0, L1, B0, B1, Md, _, _ = corotating.memory_matrices(model, s)
+        payload["senses"][str(s)] = {
+            "balance_local": add((S.R, S.V) + pars, [ax + S.V**2 / S.R, ay], np_),
+            "balance_integrand": add((lag, S.R, S.V) + pars, integrand, np_),
+            "local": add((S.R, S.Omega) + pars, [list(L0), list(L1)], np_, False),
+            "kernels": add((lag, S.R, S.Omega) + pars, [list(B0), list(B1), list(Md)], np_),
+        }
 
 
 def _digest(data: bytes) -> str:
@@ -184,6 +219,7 @@ class CompiledModel:
     units = property(lambda self: self.payload["units"])
     description = property(lambda self: self.payload["description"])
     has_delay = property(lambda self: self.payload["has_delay"])
+    has_memory = property(lambda self: self.payload.get("has_memory", False))
     chiral = property(lambda self: self.payload["chiral"])
     equations = property(lambda self: self.payload["equations"])
     notes = property(lambda self: list(self.payload["notes"]))
@@ -251,6 +287,13 @@ class CompiledModel:
 
     def Ad(self, sense):
         return self._fn(sense, "Ad")
+
+    def memory(self, what: str, sense: int = 1):
+        """A memory model's generated code (see _memory_spec): 'balance_local', 'balance_integrand', 'local',
+        'kernels' of a sense, or 'rate', 'coefficient' of the weight."""
+        if what in ("rate", "coefficient"):
+            return self.functions[self.payload["memory"][what]]
+        return self._fn(sense, what)
 
     def delay(self):
         return self._fn(1, "delay")

@@ -96,3 +96,56 @@ def count_zeros(f: Callable, box, n_initial: int = 64, max_step: float = 0.5, ma
     if abs(winding - count) > tolerance or count < 0:
         raise ArgumentPrincipleError(f"winding number {winding:.4f} on {box} is not a non-negative integer")
     return ZeroCount(count, winding, evaluations, (a, b, c, d))
+
+
+#: where find_zeros bisects a box: a little off the middle
+SPLIT = 0.5 + 0.0371
+
+
+def count_in_box(f, box) -> int:
+    """The zeros of a vectorised f in box = (re_min, re_max, im_min, im_max), by count_zeros; where a zero sits on
+    the contour, the box is moved slightly (up to 4 tries). f.L, where f has it, is the length whose inverse
+    sets the boundary's largest spacing (f oscillates like e^{-lambda L})."""
+    a, b, c, d = box
+    L = getattr(f, "L", 1.0)
+    for shift in (0.0, 1e-3, -2e-3, 5e-3):
+        bx = (a + shift * (b - a) * (a != 0), b, c * (1 + shift), d * (1 + shift))
+        try:
+            return count_zeros(f, bx, n_initial=64, max_spacing=0.3 / max(L, 1e-300), vectorised=True).count
+        except ArgumentPrincipleError:
+            continue
+    raise RuntimeError(f"the argument principle could not count the zeros in {box}")
+
+
+def find_zeros(f, box, depth: int = 0) -> list:
+    """Every zero of f in the box: count (argument principle); bisect the longer side until a box holds one,
+    then Newton (scipy.optimize.newton, secant) from its centre; zeros that Newton takes out of their box are
+    found again by bisecting further."""
+    from scipy.optimize import newton
+    n = count_in_box(f, box)
+    if n == 0:
+        return []
+    a, b, c, d = box
+    if n == 1 or depth > 40:
+        z0 = complex((a + b) / 2, (c + d) / 2)
+        try:
+            z = complex(newton(lambda zz: complex(f(zz)), z0, x1=z0 + 1e-3 * complex(b - a, d - c), tol=1e-14 *
+                               max(1.0, abs(z0)), maxiter=200))
+        except (RuntimeError, OverflowError, ZeroDivisionError):
+            z = None
+        inside = z is not None and a - 1e-9 * (b - a) <= z.real <= b + 1e-9 * (b - a) and \
+            c - 1e-9 * (d - c) <= z.imag <= d + 1e-9 * (d - c)
+        # the secant stops on a small step, which is not yet a zero: check the residual against f at the centre
+        if inside and n == 1 and abs(complex(f(z))) <= 1e-9 * abs(complex(f(z0))):
+            return [z]
+        if depth > 40:
+            raise RuntimeError(f"zeros in {box} not resolved ({n} counted)")
+    # split a little off the middle: the middle of a box symmetric about the real axis is the real axis,
+    # where the real zeros are
+    if (b - a) >= (d - c):
+        mid = a + SPLIT * (b - a)
+        halves = ((a, mid, c, d), (mid, b, c, d))
+    else:
+        mid = c + SPLIT * (d - c)
+        halves = ((a, b, c, mid), (a, b, mid, d))
+    return find_zeros(f, halves[0], depth + 1) + find_zeros(f, halves[1], depth + 1)

@@ -38,6 +38,7 @@ from functools import lru_cache, cached_property
 
 import numpy as np
 
+from rayleigh_walker.numerics.methods.argument import count_in_box as _count, find_zeros
 from rayleigh_walker.numerics.methods.parallel import DEFAULT
 from rayleigh_walker.numerics.studies.rayleigh import compiled_model as rayleigh_model
 from rayleigh_walker.theory import paper_code
@@ -46,7 +47,6 @@ from rayleigh_walker.theory.machinery.validation import ParameterError, finite_r
 GL_NODES = 12
 TAIL = 36.0
 ETA = 0.5                       # roots are sought right of -(1 - ETA)/T_M
-SPLIT = 0.5 + 0.0371            # where find_zeros bisects a box
 STAGES = (1 / 16, 1.0)          # stability_of looks right of -(1 - ETA)/T_M times these, in turn
 NAMES = ("m", "D", "A", "k_F", "T_F", "Me", "kappa", "g")
 UNITS = {"m": "kg", "D": "kg/s", "A": "m", "k_F": "1/m", "T_F": "s", "Me": "", "kappa": "N/m", "g": "m/s^2"}
@@ -454,53 +454,6 @@ def stability_of(o: Orbit, p: PathMemoryParameters) -> Orbit:
                            f"polished ones say {'stable' if stable else 'unstable'}")
     return replace(o, stable=stable, roots=tuple(roots), rotation=rot, rightmost=rightmost, unstable_count=unstable,
                    box=(left, B, -B, B))
-
-
-def _count(f, box) -> int:
-    from rayleigh_walker.numerics.methods.argument import ArgumentPrincipleError, count_zeros
-    a, b, c, d = box
-    L = getattr(f, "L", 1.0)
-    for shift in (0.0, 1e-3, -2e-3, 5e-3):
-        bx = (a + shift * (b - a) * (a != 0), b, c * (1 + shift), d * (1 + shift))
-        try:
-            return count_zeros(f, bx, n_initial=64, max_spacing=0.3 / max(L, 1e-300), vectorised=True).count
-        except ArgumentPrincipleError:
-            continue
-    raise RuntimeError(f"the argument principle could not count the zeros in {box}")
-
-
-def find_zeros(f, box, depth: int = 0) -> list:
-    """Every zero of f in the box: count (argument principle); bisect the longer side until a box holds one,
-    then Newton (scipy.optimize.newton, secant) from its centre; zeros that Newton takes out of their box are
-    found again by bisecting further."""
-    from scipy.optimize import newton
-    n = _count(f, box)
-    if n == 0:
-        return []
-    a, b, c, d = box
-    if n == 1 or depth > 40:
-        z0 = complex((a + b) / 2, (c + d) / 2)
-        try:
-            z = complex(newton(lambda zz: complex(f(zz)), z0, x1=z0 + 1e-3 * complex(b - a, d - c), tol=1e-14 *
-                               max(1.0, abs(z0)), maxiter=200))
-        except (RuntimeError, OverflowError, ZeroDivisionError):
-            z = None
-        inside = z is not None and a - 1e-9 * (b - a) <= z.real <= b + 1e-9 * (b - a) and \
-            c - 1e-9 * (d - c) <= z.imag <= d + 1e-9 * (d - c)
-        # the secant stops on a small step, which is not yet a zero: check the residual against f at the centre
-        if inside and n == 1 and abs(complex(f(z))) <= 1e-9 * abs(complex(f(z0))):
-            return [z]
-        if depth > 40:
-            raise RuntimeError(f"zeros in {box} not resolved ({n} counted)")
-    # split a little off the middle: the middle of a box symmetric about the real axis is the real axis,
-    # where the real zeros are
-    if (b - a) >= (d - c):
-        mid = a + SPLIT * (b - a)
-        halves = ((a, mid, c, d), (mid, b, c, d))
-    else:
-        mid = c + SPLIT * (d - c)
-        halves = ((a, b, c, mid), (a, b, mid, d))
-    return find_zeros(f, halves[0], depth + 1) + find_zeros(f, halves[1], depth + 1)
 
 
 # --- the integro-differential equation in time ----------------------------------------------------

@@ -10,6 +10,9 @@ from __future__ import annotations
 import itertools
 import math
 
+#: the highest order of the tone expansion the commands and `analyze` take: order 6 takes ~10 s, order 12 minutes
+MAX_ORDER = 6
+
 MODE_NAMES = ("0", "f", "+", "-")      # the rotation, the real root, the pair (Im > 0, Im < 0)
 
 

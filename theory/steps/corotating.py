@@ -28,7 +28,7 @@ import sympy as sp
 
 from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.machinery.derived import Derived, Trace, is_zero
-from rayleigh_walker.theory.models.planar import PlanarModel
+from rayleigh_walker.theory.models.planar import ModelError, PlanarModel
 from rayleigh_walker.theory.steps.symmetry import equivariance
 
 R, V, Omega, lam = S.R, S.V, S.Omega, S.lam
@@ -313,3 +313,25 @@ def matrices_recipe(model: PlanarModel, sense: int = 1, backend: str = "numpy") 
     A0, Ad, _, _ = matrices(model, sense, closed=False)
     args = (S.R, S.Omega) + model.symbols
     return {"functions": [(args, A0.tolist(), mods, True), (args, Ad.tolist(), mods, True)]}
+
+
+@lru_cache(maxsize=None)
+def exponential_weight(model: PlanarModel):
+    """(alpha, c) with the memory weight w(sigma) = c e^{-alpha sigma}, alpha > 0: the form whose integrals over
+    [0, oo) of a periodic integrand reduce exactly to one period. ModelError, naming the weight, otherwise: a
+    weight of another form, or one whose integral diverges (alpha not positive)."""
+    if not model.has_memory:
+        raise ModelError(f"model {model.name!r} has no memory term")
+    w, sig = model.weight, model.lag
+    if not w.has(sig):
+        raise ModelError(f"weight={w}: its integral over the lag {sig} in [0, oo) diverges; allowed: c exp(-alpha "
+                         f"{sig}) with alpha > 0")
+    rate = sp.simplify(-sp.diff(w, sig) / w)
+    if rate.has(sig):
+        raise ModelError(f"weight={w}: not of the form c exp(-alpha {sig}); allowed: an exponential weight")
+    coef = sp.simplify(w * sp.exp(rate * sig))
+    at = {s: v for s, v in model.parameters.items()}
+    if rate.is_positive is False or not float(rate.subs(at)) > 0:
+        raise ModelError(f"weight={w}: its integral over the lag {sig} in [0, oo) diverges (decay rate {rate} is not "
+                         "positive); allowed: c exp(-alpha sigma) with alpha > 0")
+    return rate, coef

@@ -1,0 +1,383 @@
+"""Circular orbits of any model with a memory term, and their stability, from its compiled code.
+
+Model: x'' = a(x, v) + integral_0^oo b(x, v, x(t - sigma)) c e^{-alpha sigma} d sigma. theory.compiled's memory
+recipe gives, per sense of rotation, the balances' local parts and the memory integrand on the circle, and the
+co-rotating blocks L_0, L_1 (local) and B_0, B_1, M_d (under the integral), with the weight's rate alpha and
+coefficient c. Nothing here knows which model it has.
+
+Memory integrals on an orbit. Where b depends on the lag only through the lagged position (`periodic`), every
+integrand has the period T = 2 pi/Omega in sigma, and with Re z > 0
+
+    integral_0^oo f(sigma) e^{-z sigma} d sigma = integral_0^T f e^{-z sigma} d sigma / (1 - e^{-z T})      (exact);
+
+where T is longer than TAIL/Re z, or b is not periodic, the integral is cut at TAIL/Re z instead (the tail is
+below e^{-TAIL} of the integrand's bound). Composite Gauss-Legendre rule (nodes of scipy.special.roots_legendre,
+GL_NODES a panel); the panel count doubles until two counts agree to REL (`_converged`).
+
+Orbits of sense s: on a grid of radii up to r_max (max_radius, or the model's search radius) and of speeds in the
+model's search speed range, the tangential balance's sign changes in V at each radius (one secant step each),
+joined across neighbouring radii; the radial balance's sign changes along those give the orbits, polished by
+Newton's method on both balances. Orbits with speeds outside the search range are not sought (the notes say so).
+
+Stability: det C(lambda), C = lambda^2 I - lambda M_1 - M_0 - K(lambda), M_i = L_i + integral B_i w,
+K(lambda) = integral M_d w e^{-lambda sigma}; with the periodic reduction's factor (1 - e^{-(alpha + lambda) T})^2
+multiplied in it is entire. Its zeros with Re lambda >= left are bounded by B (`Characteristic.bound`); those in
+the box [left, B] x [-B, B] are counted by the argument principle, located and polished
+(numerics.methods.argument.find_zeros). Neutral roots: the rotation (lambda = 0), and for a translation-invariant
+model the translations (lambda = +-i Omega). `stable`: every other zero in the box has Re < 0, and the count of
+zeros in Re > 0 agrees.
+
+Why hand-written quadrature: scipy.integrate.quad integrates one integrand at a time, while the scan and the
+contour need the same integrals at thousands of (R, V) or lambda at once, on integrands whose period is known.
+Units: the model's own. Roots s of the co-rotating linearisation; sense +1 counter-clockwise.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from rayleigh_walker.numerics.methods.argument import count_in_box, find_zeros
+from rayleigh_walker.numerics.methods.monodromy import wrap_mu
+from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
+
+GL_NODES = 12
+TAIL = 36.0                     # the lag cut, in decay lengths, where the period is longer (e^{-36} = 2e-16)
+SCAN_TAIL = 20.0                # the scan only brackets; Newton polishes at TAIL
+REL = 1e-11                     # two panel counts agree to this, relative to the integrand's scale
+MAX_PANELS = 4096
+ETA = 0.5                       # zeros are sought right of -(1 - ETA) alpha
+STAGES = (1 / 16, 1.0)          # a narrow box first, then the whole region
+N_RADII, N_SPEEDS = 90, 160
+
+
+@lru_cache(maxsize=None)
+def _legendre(n: int):
+    from scipy.special import roots_legendre
+    x, w = roots_legendre(n)
+    return (x + 1) / 2, w / 2          # on [0, 1]
+
+
+def _composite(length, panels: int):
+    """Nodes and weights of the composite rule on [0, length] (length (k,) -> arrays (k, panels * GL_NODES))."""
+    x, w = _legendre(GL_NODES)
+    length = np.asarray(length, float)[:, None]
+    t = ((np.arange(panels)[:, None] + x[None, :]).ravel() / panels)[None, :] * length
+    return t, np.tile(w, panels)[None, :] / panels * length
+
+
+def _converged(integrate, panels: int):
+    """integrate(panels) -> (values, scale) evaluated at doubling panel counts until two agree to REL x scale."""
+    prev, scale = integrate(panels)
+    while panels < MAX_PANELS:
+        panels *= 2
+        cur, scale = integrate(panels)
+        if np.all(np.abs(cur - prev) <= REL * np.maximum(scale, 1e-300)):
+            return cur, panels
+        prev = cur
+    raise RuntimeError(f"memory integrals not converged with {MAX_PANELS} panels")
+
+
+@dataclass(frozen=True)
+class MemoryOrbit:
+    """An orbit (model units) and its stability; roots are the zeros of det C in `box` (rightmost first)."""
+
+    sense: int
+    radius: float
+    speed: float
+    orbital_frequency: float
+    stable: bool | None = None
+    roots: tuple = ()
+    rotation: int | None = None
+    neutral: tuple = ()             # indices of the neutral roots: the rotation, and the translations if any
+    rightmost: complex | None = None
+    unstable_count: int | None = None
+    box: tuple = ()
+    bound: float | None = None
+    residuals: tuple = ()
+    alignment: float | None = None  # |cos| between the null vector of C(0) and the rotation's direction J q_0
+    details: dict = field(default_factory=dict)
+
+
+class MemoryModel:
+    """A compiled memory model at parameter values, for one sense: its balances and characteristic function."""
+
+    def __init__(self, cm, values: dict, sense: int):
+        self.cm, self.sense = cm, sense
+        self.p = cm.point(values)
+        self.alpha = float(cm.memory("rate")(*self.p))
+        self.coef = float(cm.memory("coefficient")(*self.p))
+        if not (self.alpha > 0 and math.isfinite(self.alpha)):
+            raise ParameterError(f"the memory weight's decay rate is {self.alpha!r} at these values; allowed: "
+                                 "parameter values where it is > 0 (the weight's integral converges)")
+        info = cm.payload["memory"]
+        self.periodic = bool(info["periodic"])
+        self.translation_invariant = bool(info["translation_invariant"])
+        self._local = cm.memory("balance_local", sense)
+        self._integrand = cm.memory("balance_integrand", sense)
+        self._blocks = cm.memory("local", sense)
+        self._kernels = cm.memory("kernels", sense)
+
+    # --- the rule --------------------------------------------------------------------------------------
+    def _length(self, Omega, decay, tail):
+        Omega = np.atleast_1d(np.asarray(Omega, float))
+        T = 2 * math.pi / Omega
+        cut = tail / decay
+        periodic = (T <= cut) & self.periodic
+        return np.where(periodic, T, cut), periodic
+
+    def _panels0(self, Omega, length, extra_rate=0.0):
+        width = np.minimum(1.0 / self.alpha, math.pi / np.maximum(np.maximum(Omega, extra_rate), 1e-300))
+        return int(max(2, np.max(np.ceil(length / width))))
+
+    # --- the balances ------------------------------------------------------------------------------------
+    def balances(self, R, V, tail: float = TAIL):
+        """(radial, tangential) balances at circles (R, V) (arrays, broadcast): a_x + V^2/R and a_y with the memory
+        integrals, in the model's units of acceleration; both zero on an orbit."""
+        R, V = np.broadcast_arrays(np.asarray(R, float), np.asarray(V, float))
+        shape = R.shape
+        R, V = R.ravel(), V.ravel()
+        Omega = V / R
+        length, periodic = self._length(Omega, self.alpha, tail)
+        fac = np.where(periodic, 1.0 / -np.expm1(-self.alpha * length), 1.0)
+        loc = np.array([np.broadcast_to(v, R.shape) for v in self._local(R, V, *self.p)], float)
+
+        def integrate(panels):
+            sig, wt = _composite(length, panels)
+            wgt = wt * self.coef * np.exp(-self.alpha * sig)
+            b = [np.broadcast_to(e, sig.shape) for e in self._integrand(sig, R[:, None], V[:, None], *self.p)]
+            vals = np.array([np.sum(wgt * e, axis=1) * fac for e in b])
+            scale = np.array([np.sum(np.abs(wgt * e), axis=1) * fac for e in b]) + np.abs(loc) + V**2 / R
+            return vals, scale
+        mem, _ = _converged(integrate, self._panels0(Omega, length))
+        out = loc + mem
+        return out[0].reshape(shape), out[1].reshape(shape)
+
+    def scaled(self, R, V, tail: float = TAIL):
+        """The balances over V^2/R: dimensionless, zero on an orbit."""
+        rad, tan = self.balances(R, V, tail)
+        c = np.asarray(V, float) ** 2 / np.asarray(R, float)
+        return rad / c, tan / c
+
+    # --- orbits ------------------------------------------------------------------------------------------
+    def _speed_roots(self, R: float, speeds) -> list:
+        _, f = self.scaled(np.full(speeds.size, R), speeds, SCAN_TAIL)
+        i = np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)
+        t = f[i] / (f[i] - f[i + 1])
+        return list(speeds[i] + t * (speeds[i + 1] - speeds[i]))
+
+    def _newton(self, R0: float, V0: float, tol: float = 1e-13):
+        x = np.array([R0, V0], float)
+
+        def F(v):
+            rad, tan = self.scaled(v[0], v[1])
+            return np.array([float(tan), float(rad)])
+        f = F(x)
+        for _ in range(40):
+            J = np.empty((2, 2))
+            for j in range(2):
+                h = 1e-7 * x[j]
+                xp, xm = x.copy(), x.copy()
+                xp[j] += h
+                xm[j] -= h
+                J[:, j] = (F(xp) - F(xm)) / (2 * h)
+            step = np.linalg.solve(J, -f)
+            x = x + step
+            if not np.all(x > 0):
+                break
+            f = F(x)
+            if np.all(np.abs(step) <= tol * np.abs(x)):
+                break
+        return float(x[0]), float(x[1]), f
+
+    def orbits(self, r_max: float, speed_range: tuple) -> list[MemoryOrbit]:
+        """Every orbit with radius in (0, r_max] and speed in speed_range, ascending in radius (no stability)."""
+        Rs = np.linspace(r_max / N_RADII, r_max, N_RADII)
+        lo, hi = speed_range
+        speeds = np.linspace(max(lo, hi / N_SPEEDS), hi, N_SPEEDS)
+        rows = [self._speed_roots(float(R), speeds) for R in Rs]
+        rad = [list(self.scaled(np.full(len(V), R), np.array(V), SCAN_TAIL)[0]) if V else [] for R, V in zip(Rs, rows)]
+        found = []
+        for i in range(len(Rs) - 1):
+            a, b = rows[i], rows[i + 1]
+            if not a or not b:
+                continue
+            ka, kb = rad[i], rad[i + 1]
+            for ia, Va in enumerate(a):
+                jb = int(np.argmin([abs(math.log(Vb / Va)) for Vb in b]))
+                if abs(math.log(b[jb] / Va)) > 0.5:
+                    continue
+                if ka[ia] == 0 or ka[ia] * kb[jb] < 0:
+                    t = ka[ia] / (ka[ia] - kb[jb])
+                    R0 = Rs[i] + t * (Rs[i + 1] - Rs[i])
+                    V0 = Va + t * (b[jb] - Va)
+                    R, V, res = self._newton(R0, V0)
+                    if 0 < R <= r_max * (1 + 1e-9) and V > 0 and np.all(np.abs(res) < 1e-9):
+                        found.append((R, V, tuple(float(v) for v in res)))
+        found.sort()
+        unique = []
+        for R, V, res in found:
+            if not unique or abs(R - unique[-1][0]) > 1e-7 * R or abs(V - unique[-1][1]) > 1e-7 * V:
+                unique.append((R, V, res))
+        return [MemoryOrbit(self.sense, R, V, V / R, residuals=res) for R, V, res in unique]
+
+    # --- stability ---------------------------------------------------------------------------------------
+    def characteristic(self, R: float, Omega: float, im_max: float, left: float) -> "Characteristic":
+        return Characteristic(self, R, Omega, im_max, left)
+
+    def stability(self, o: MemoryOrbit) -> MemoryOrbit:
+        """The zeros of the characteristic function right of -(1 - ETA) alpha: counted, located, polished."""
+        from dataclasses import replace
+        W = o.orbital_frequency
+        scale = max(W, self.alpha)
+        for frac in STAGES:
+            left = -(1 - ETA) * self.alpha * frac
+            pre = self.characteristic(o.radius, W, 1.0, left)
+            B = pre.bound(left)
+            ch = self.characteristic(o.radius, W, B, left)
+            B = max(B, ch.bound(left))
+            roots = [complex(r.real, 0.0) if abs(r.imag) < 1e-10 * scale else r
+                     for r in find_zeros(ch, (left, B, -B, B))]
+            neutral_n = 3 if self.translation_invariant else 1
+            if len(roots) > neutral_n:
+                break
+        if not roots:
+            raise RuntimeError(f"the rotation root lambda = 0 was not found at R = {o.radius:.6g}")
+        rot = int(np.argmin(np.abs(roots)))
+        if abs(roots[rot]) > 1e-7 * scale:
+            raise RuntimeError(f"the rotation root lambda = 0 was not found at R = {o.radius:.6g} (nearest zero "
+                               f"{roots[rot]})")
+        neutral = [rot]
+        if self.translation_invariant:
+            for target in (1j * W, -1j * W):
+                k = int(np.argmin([abs(r - target) for r in roots]))
+                if abs(roots[k] - target) > 1e-7 * scale or k in neutral:
+                    raise RuntimeError(f"the translation root {target:.6g} was not found at R = {o.radius:.6g}")
+                neutral.append(k)
+        others = [r for i, r in enumerate(roots) if i not in neutral]
+        rightmost = max(others, key=lambda r: r.real) if others else None
+        if rightmost is not None and rightmost.imag < 0:
+            rightmost = rightmost.conjugate()
+        # zeros in Re > 0 by the argument principle: the neutral ones sit on Re = 0, left of the counted box
+        unstable = count_in_box(ch, (1e-9 * scale, B, -B, B))
+        stable = all(r.real < 0 for r in others)
+        if stable != (unstable == 0):
+            raise RuntimeError(f"stability at R = {o.radius:.6g} undecided: {unstable} zeros counted in Re > 0, the "
+                               f"polished ones say {'stable' if stable else 'unstable'}")
+        order = sorted(range(len(roots)), key=lambda i: (-roots[i].real, -roots[i].imag))
+        roots_sorted = tuple(roots[i] for i in order)
+        new_index = {old: new for new, old in enumerate(order)}
+        return replace(o, stable=stable, roots=roots_sorted, rotation=new_index[rot],
+                       neutral=tuple(new_index[i] for i in neutral), rightmost=rightmost, unstable_count=unstable,
+                       box=(left, B, -B, B), bound=B, alignment=ch.rotation_alignment(),
+                       details={"periodic": ch.periodic, "panels": ch.panels})
+
+
+class Characteristic:
+    """det C(lambda) about the orbit (R, Omega), vectorised over lambda; `entire` multiplies each entry of C by the
+    periodic factor (1 - e^{-(alpha + lambda) T}) where the periodic reduction is used (det C then entire)."""
+
+    def __init__(self, mm: MemoryModel, R: float, Omega: float, im_max: float, left: float):
+        self.mm, self.R, self.W = mm, R, Omega
+        a = mm.alpha
+        decay = a + left
+        length, periodic = mm._length(Omega, decay, TAIL)
+        self.L, self.periodic = float(length[0]), bool(periodic[0])
+        L0, L1 = mm._blocks(R, Omega, *mm.p)
+        self.L0 = np.array(L0, float).reshape(2, 2)
+        self.L1 = np.array(L1, float).reshape(2, 2)
+        fac = 1.0 / -math.expm1(-a * self.L) if self.periodic else 1.0
+
+        def integrate(panels):
+            sig, wt = _composite(length, panels)
+            sig, wt = sig[0], wt[0]
+            B0, B1, Md = (np.array([np.broadcast_to(e, sig.shape) for e in blk], float)
+                          for blk in mm._kernels(sig, R, Omega, *mm.p))
+            wgt = wt * mm.coef * np.exp(-a * sig)
+            vals = np.concatenate([B0 @ wgt, B1 @ wgt]) * fac
+            scale = np.concatenate([np.abs(B0) @ wgt, np.abs(B1) @ wgt]) * fac + 1e-300
+            self.sig, self.wt, self.Md = sig, wt, Md
+            return vals, scale
+        vals, self.panels = _converged(integrate, mm._panels0(np.array([Omega]), length, im_max))
+        self.M0 = self.L0 + vals[:4].reshape(2, 2)
+        self.M1 = self.L1 + vals[4:].reshape(2, 2)
+
+    def _K(self, lam):
+        z = np.asarray(lam, complex)[..., None] + self.mm.alpha
+        E = np.exp(-z * self.sig) * self.wt * self.mm.coef
+        K = E @ self.Md.T
+        return K.reshape(K.shape[:-1] + (2, 2)), z[..., 0]
+
+    def matrix(self, lam, entire: bool = False):
+        lam = np.asarray(lam, complex)
+        K, z = self._K(lam)
+        f = -np.expm1(-z * self.L) if self.periodic else np.ones_like(z)
+        base = lam[..., None, None] ** 2 * np.eye(2) - lam[..., None, None] * self.M1 - self.M0
+        if entire:
+            return f[..., None, None] * base - K
+        return base - K / f[..., None, None]
+
+    def __call__(self, lam, entire: bool = True):
+        C = self.matrix(lam, entire)
+        return C[..., 0, 0] * C[..., 1, 1] - C[..., 0, 1] * C[..., 1, 0]
+
+    def bound(self, left: float) -> float:
+        """B such that every zero with Re lambda >= left has |lambda| <= B: lambda^2 I = lambda M_1 + M_0 + K(lambda)
+        forces |lambda|^2 <= ||M_1|| |lambda| + ||M_0|| + max ||K||, with ||K|| bounded at the region's left edge."""
+        zl = left + self.mm.alpha
+        mag = np.sqrt(np.sum(self.Md**2, axis=0)) * self.wt * abs(self.mm.coef) * np.exp(-zl * self.sig)
+        kmax = float(np.sum(mag)) / (-math.expm1(-zl * self.L) if self.periodic else 1.0)
+        a = np.linalg.norm(self.M1, 2)
+        c = np.linalg.norm(self.M0, 2) + kmax
+        return 1.05 * (a + math.sqrt(a * a + 4 * c)) / 2
+
+    def rotation_alignment(self) -> float:
+        """|cos| of the angle between the null vector of C(0) and J q_0 = (0, 1) (the rotation's direction)."""
+        C0 = self.matrix(np.array(0.0), entire=False)
+        _, _, vh = np.linalg.svd(C0)
+        null = vh[-1].conj()
+        return float(abs(null[1]) / np.linalg.norm(null))
+
+
+def search_ranges(cm, max_radius: float | None = None):
+    """(r_max, speed range) of the orbit search: max_radius (checked) or the model's search radius; the model's
+    search speed range. ParameterError where neither gives a radius, or the model gives no speed range."""
+    search = cm.search
+    if max_radius is not None:
+        r_max = finite_real("max-radius", max_radius, positive=True)
+    elif "radius" in search:
+        r_max = float(search["radius"][1])
+    else:
+        raise ParameterError(f"max-radius: model {cm.name!r} names no search radius; allowed: a number > 0")
+    if "speed" not in search:
+        raise ParameterError(f"model {cm.name!r} names no search speed range (its `search`); a memory model needs one")
+    return r_max, tuple(float(v) for v in search["speed"])
+
+
+def analysis(cm, values: dict, max_radius: float | None = None, stability: bool = True) -> tuple[list, list]:
+    """(orbits of sense +1 then -1, each ascending in radius, with their stability; notes)."""
+    from dataclasses import replace
+    r_max, speeds = search_ranges(cm, max_radius)
+    mm = MemoryModel(cm, values, 1)
+    found = mm.orbits(r_max, speeds)
+    out = [mm.stability(o) for o in found] if stability else found
+    if cm.chiral:
+        mm = MemoryModel(cm, values, -1)
+        found = mm.orbits(r_max, speeds)
+        out += [mm.stability(o) for o in found] if stability else found
+    else:
+        # an achiral model is reflection-equivariant (theory.steps.symmetry.chirality): the reflection maps each
+        # orbit of sense +1 onto one of sense -1 with the same radius and speed, and conjugates its co-rotating
+        # linearisation, so the characteristic function and its zeros are the same
+        out += [replace(o, sense=-1) for o in out]
+    notes = [f"memory orbits: every orbit with radius <= {r_max:.6g} and speed in [{speeds[0]:.6g}, {speeds[1]:.6g}] "
+             f"(the model's search range) is sought on a {N_RADII} x {N_SPEEDS} grid; orbits outside that range, or "
+             "closer together than the grid resolves, may be missing"]
+    return out, notes
+
+
+def exponents(o: MemoryOrbit) -> tuple:
+    """Floquet exponents mu = s/Omega + i (Im in (-1, 1]) of the roots s."""
+    return tuple(complex(wrap_mu(r / o.orbital_frequency + 1j)) for r in o.roots)

@@ -1,0 +1,70 @@
+"""`analyze` of models with a memory term (numerics.methods.memory_orbits), against the path-memory study's own
+orbit search and stability (numerics.studies.pathmemory, the `orbit --model path-memory` command), and its
+refusals of memory models it cannot handle."""
+import json
+import subprocess
+import sys
+
+import pytest
+import sympy as sp
+
+from rayleigh_walker import PlanarModel, analyze, models
+from rayleigh_walker.numerics.studies import pathmemory as PM
+from rayleigh_walker.theory.machinery.validation import ModelError
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("Me", [10.0, 20.0, 40.0])
+def test_analyze_path_memory_gives_the_orbits_and_roots_of_the_orbit_command(Me):
+    ref = PM.orbits(PM.PathMemoryParameters.default(Me=Me))
+    res = analyze(models.get("path-memory"), Me=Me)
+    mine = [o for o in res.orbits if o.orbit.sense == 1]
+    assert len(mine) == len(ref) > 0
+    for o, r in zip(mine, ref):
+        assert o.orbit.radius == pytest.approx(r.radius, rel=1e-9)
+        assert o.orbit.orbital_frequency == pytest.approx(r.orbital_frequency, rel=1e-9)
+        assert o.stability.stable == r.stable
+        right = o.as_json()["rightmost_root"]
+        assert complex(right["re"], right["im"]) == pytest.approx(r.rightmost, rel=1e-7, abs=1e-9)
+        assert o.stability.rotation_alignment == pytest.approx(1.0, abs=1e-6)   # C(0) (0, 1) = 0: the rotation
+    # achiral: the clockwise orbits are the mirror images, with the same roots
+    assert [o.orbit.radius for o in res.orbits if o.orbit.sense == -1] == [o.orbit.radius for o in mine]
+
+
+def test_memory_json_names_box_neutral_roots_and_the_search_range():
+    out = subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", "analyze", "--model", "path-memory",
+                          "--set", "Me=10", "--json"], capture_output=True, text=True, check=True).stdout
+    d = json.loads(out)
+    assert d["translation_invariant"] is False and [o["sense"] for o in d["orbits"]] == [1, -1]
+    o = d["orbits"][0]
+    assert o["stable"] and o["unstable_count"] == 0 and o["box"]["re_max"] == o["box"]["bound"]
+    assert len(o["neutral_roots"]) == 1 and abs(complex(o["neutral_roots"][0]["re"], o["neutral_roots"][0]["im"])) < 1e-9
+    assert all(r["re"] < 0 for r in o["characteristic_roots"] if r not in o["neutral_roots"])
+    assert any("search range" in n for n in d["notes"])
+
+
+def _memory_model(weight):
+    x, y, vx, vy, xs, ys, s = sp.symbols("x y v_x v_y x_s y_s sigma", real=True)
+    tau = sp.Symbol("tau", positive=True)
+    d = sp.Matrix([x - xs, y - ys])
+    r = sp.sqrt(d[0] ** 2 + d[1] ** 2)
+    b = sp.besselj(1, r) * d / r
+    return PlanarModel(name="test-memory", position=(x, y), velocity=(vx, vy), acceleration=(-vx - x, -vy - y),
+                       parameters={tau: 2.0}, memory=tuple(b), lagged=(xs, ys), lag=s, weight=weight(s, tau),
+                       search={"radius": (0.0, 3.0), "speed": (0.0, 2.0)})
+
+
+def test_a_weight_whose_integral_diverges_is_refused_in_one_line():
+    with pytest.raises(ModelError, match="diverges") as err:
+        analyze(_memory_model(lambda s, tau: sp.exp(s / tau)))
+    assert "\n" not in str(err.value)
+    with pytest.raises(ModelError, match="not of the form"):
+        analyze(_memory_model(lambda s, tau: 1 / (1 + s**2 * tau)))
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "nan"])
+def test_cli_refuses_a_bad_max_radius(value):
+    res = subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", "analyze", "--model", "path-memory",
+                          "--max-radius", value], capture_output=True, text=True)
+    assert res.returncode == 2 and "max-radius" in res.stderr and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
