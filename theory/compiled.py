@@ -298,6 +298,15 @@ class CompiledModel:
     def delay(self):
         return self._fn(1, "delay")
 
+    def closed_orbits(self, sense: int = 1):
+        """parameters -> [R_1, V_1, R_2, V_2, ...] of the closed-form orbit branches of a sense (mpmath), a recipe
+        of its own (theory.steps.circular.closed_form_recipe): a study that needs only the orbit does not build the
+        whole analysis."""
+        def build():
+            from rayleigh_walker.theory.steps import circular
+            return circular.closed_form_recipe(self.model(), sense)
+        return self.recipe("closed-orbits", sense, build=build)["functions"][0]
+
     def inertial(self, sense):
         """(t, R, Omega, *parameters) -> the 8 entries of rows 2 and 4 of A(t) (numpy), state (x_1, x_1', y_1, y_1')
         (theory.steps.linearize.inertial_recipe)."""

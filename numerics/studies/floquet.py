@@ -61,7 +61,7 @@ def liouville_expected(gamma: float) -> float:
 def paper_matrix(gamma: float):
     """A(t) of the paper's model at Gamma, on its closed-form orbit (theory.steps.linearize, generated)."""
     cm = compiled_model()
-    R, V = (float(v) for v in cm.closed(1)(gamma)[:2])
+    R, V = (float(v) for v in cm.closed_orbits(1)(gamma)[:2])
     A = cm.inertial_matrix(1)
     return lambda t: A(t, R, V / R, gamma)
 

@@ -22,7 +22,7 @@ import sympy as sp
 
 from rayleigh_walker.theory.machinery import symbols as S
 from rayleigh_walker.theory.machinery.derived import Comparison, Derived, Trace
-from rayleigh_walker.theory.models.planar import PlanarModel
+from rayleigh_walker.theory.models.planar import ModelError, PlanarModel
 from rayleigh_walker.theory.steps.symmetry import equivariance
 
 R, V, Omega = S.R, S.V, S.Omega
@@ -155,3 +155,13 @@ def _compare_printed(model, rows, printed, tr) -> Comparison:
         detail += f"; in SI R = {sp.sstr(phys.rhs)}"
     return Comparison(sp.Eq(sp.Symbol("orbits"), sp.Tuple(*[sp.Tuple(*w) for w in sorted(want, key=str)])),
                       agrees, detail)
+
+
+def closed_form_recipe(model: PlanarModel, sense: int = 1) -> dict:
+    """parameters -> [R_1, V_1, R_2, V_2, ...] of the closed-form branches of one sense (mpmath), for
+    theory.compiled; ModelError where SymPy finds no closed form."""
+    b = balance(model, sense)
+    if b.closed_form is None:
+        raise ModelError(f"model {model.name!r}: no closed-form orbit of sense {sense:+d}")
+    flat = [e for d in b.closed_form for e in (d[R], d[V])]
+    return {"functions": [(model.symbols, flat, "mpmath", False)]}
