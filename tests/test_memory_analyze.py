@@ -68,3 +68,48 @@ def test_cli_refuses_a_bad_max_radius(value):
                           "--max-radius", value], capture_output=True, text=True)
     assert res.returncode == 2 and "max-radius" in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
+
+
+EXAMPLES = __import__("pathlib").Path(__file__).resolve().parent.parent / "examples"
+
+
+@pytest.fixture(scope="module")
+def rotating():
+    return analyze(models.get("path-memory-rotating"))
+
+
+def _sorted_roots(o):
+    return sorted(o.stability.roots, key=lambda r: (round(r.real, 9), round(r.imag, 9)))
+
+
+@pytest.mark.slow
+def test_a_users_rotating_bath_file_gives_the_builtins_orbits_and_roots(rotating):
+    from rayleigh_walker import load_model
+    mine = analyze(load_model(str(EXAMPLES / "rotating_bath_memory.py")))
+    assert len(mine.orbits) == len(rotating.orbits) > 0
+    for a, b in zip(mine.orbits, rotating.orbits):
+        assert a.orbit.sense == b.orbit.sense
+        assert a.orbit.radius == pytest.approx(b.orbit.radius, rel=1e-9)
+        assert a.orbit.orbital_frequency == pytest.approx(b.orbit.orbital_frequency, rel=1e-9)
+        assert a.stability.stable == b.stability.stable
+        for r, s in zip(_sorted_roots(a), _sorted_roots(b)):
+            assert r == pytest.approx(s, rel=1e-7, abs=1e-9 * b.orbit.orbital_frequency)
+
+
+@pytest.mark.slow
+def test_the_translation_pair_is_there_without_a_well_and_not_with_one(rotating):
+    """kappa = 0: the plane's translations are neutral, at s = +-i Omega in the co-rotating frame; kappa > 0: not."""
+    assert rotating.as_json()["orbits"]
+    for o in rotating.orbits:
+        W = o.orbit.orbital_frequency
+        neutral = [o.stability.roots[i] for i in o.stability.details["neutral"]]
+        assert len(neutral) == 3
+        assert sorted(round(r.imag / W, 9) for r in neutral) == [-1.0, 0.0, 1.0]
+        assert all(abs(r.real) < 1e-9 * W for r in neutral)
+    well = analyze(models.get("path-memory-rotating"), kappa=1e-6)
+    for o in well.orbits:
+        W = o.orbit.orbital_frequency
+        assert len(o.stability.details["neutral"]) == 1
+        assert all(abs(r - 1j * W) > 1e-6 * W and abs(r + 1j * W) > 1e-6 * W for r in o.stability.nonrotation)
+    # the bath turns counter-clockwise: without a well the Coriolis force makes every free orbit clockwise
+    assert {o.orbit.sense for o in rotating.orbits} == {-1}

@@ -142,12 +142,17 @@ def _memory_spec(model, add, payload) -> None:
     from rayleigh_walker.theory.machinery import symbols as S
     from rayleigh_walker.theory.steps import circular, corotating
     from rayleigh_walker.theory.steps.symmetry import translation_invariant as symmetry_translation
+    from rayleigh_walker.theory.steps.symmetry import translation_shift
     pars, lag = model.symbols, model.lag
     rate, coef = corotating.exponential_weight(model)
     np_ = ["numpy", "scipy"]
     payload["memory"] = {"rate": add(pars, rate, "math", False), "coefficient": add(pars, coef, "math", False),
                          "periodic": not any(b.has(lag) for b in model.memory), "lag": str(lag),
                          "translation_invariant": symmetry_translation(model)}
+    (cx, cy), change = translation_shift(model)
+    state = model.state + tuple(model.lagged) + (lag,)
+    payload["memory"]["translation_shift"] = add(state + (cx, cy) + pars, change, np_)
+    payload["memory"]["terms"] = add(state + pars, list(model.acceleration) + list(model.memory), np_)
     for s in (1, -1):
         sub = circular.on_circle(model, s)
         ax, ay = (a.subs(sub, simultaneous=True) for a in model.acceleration)
@@ -290,8 +295,9 @@ class CompiledModel:
 
     def memory(self, what: str, sense: int = 1):
         """A memory model's generated code (see _memory_spec): 'balance_local', 'balance_integrand', 'local',
-        'kernels' of a sense, or 'rate', 'coefficient' of the weight."""
-        if what in ("rate", "coefficient"):
+        'kernels' of a sense; 'rate', 'coefficient' of the weight; 'translation_shift' (state, lagged, lag, c_x, c_y,
+        *p) -> the change of every term under a shift by c, and 'terms' (state, lagged, lag, *p) -> the terms."""
+        if what in ("rate", "coefficient", "translation_shift", "terms"):
             return self.functions[self.payload["memory"][what]]
         return self._fn(sense, what)
 

@@ -114,11 +114,31 @@ class MemoryModel:
                                  "parameter values where it is > 0 (the weight's integral converges)")
         info = cm.payload["memory"]
         self.periodic = bool(info["periodic"])
-        self.translation_invariant = bool(info["translation_invariant"])
+        self.translation_invariant = bool(info["translation_invariant"]) or self._invariant_at_values()
         self._local = cm.memory("balance_local", sense)
         self._integrand = cm.memory("balance_integrand", sense)
         self._blocks = cm.memory("local", sense)
         self._kernels = cm.memory("kernels", sense)
+
+    def _invariant_at_values(self) -> bool:
+        """Translation invariance at these parameter values: the change of every term under a shift of the plane,
+        generated from the symbolic shift (theory.steps.symmetry.translation_shift), is zero at 16 sample states
+        (positions and shifts on the scale of the search radius, speeds on that of the search speed), to 1e-12 of
+        the terms' size. The symbolic test decides for every value; this one where it depends on the values
+        (a well of stiffness kappa = 0)."""
+        search = self.cm.search
+        r = float(search.get("radius", (0.0, 1.0))[1]) or 1.0
+        v = float(search.get("speed", (0.0, 1.0))[1]) or 1.0
+        rng = np.random.default_rng(0)
+        n = 16
+        pos = rng.uniform(-r, r, (4, n))                 # x, y, x_s, y_s
+        vel = rng.uniform(-v, v, (2, n))
+        lag = rng.uniform(0, 3 / self.alpha, n)
+        cxy = rng.uniform(-r, r, (2, n))
+        state = (pos[0], pos[1], vel[0], vel[1], pos[2], pos[3], lag)
+        change = np.array([np.broadcast_to(e, (n,)) for e in self.cm.memory("translation_shift")(*state, *cxy, *self.p)])
+        terms = np.array([np.broadcast_to(e, (n,)) for e in self.cm.memory("terms")(*state, *self.p)])
+        return bool(np.max(np.abs(change)) <= 1e-12 * max(np.max(np.abs(terms)), 1e-300))
 
     # --- the rule --------------------------------------------------------------------------------------
     def _length(self, Omega, decay, tail):

@@ -123,14 +123,22 @@ def is_chiral(model: PlanarModel) -> bool:
     return bool(chirality(model).rhs)
 
 
-def translation_invariant(model: PlanarModel) -> bool:
-    """True when shifting the plane leaves the equation unchanged: x -> x + c (and the delayed or lagged position
-    with it) changes neither the acceleration nor the memory integrand (no potential; positions enter only
-    through differences). Such a model has extra neutral roots: the translations."""
+def translation_shift(model: PlanarModel):
+    """((c_x, c_y), [the change of each acceleration and memory-integrand component under x -> x + c]), with the
+    delayed or lagged position shifted too. All zero: the model is translation invariant."""
     cx, cy = sp.symbols("c_x c_y", real=True)
     shift = {model.position[0]: model.position[0] + cx, model.position[1]: model.position[1] + cy}
     for pair in (model.delayed, model.lagged):
         if pair:
             shift.update({pair[0]: pair[0] + cx, pair[1]: pair[1] + cy})
     exprs = list(model.acceleration) + list(model.memory or ())
-    return all(sp.simplify(e.subs(shift, simultaneous=True) - e) == 0 for e in exprs)
+    return (cx, cy), [sp.simplify(e.subs(shift, simultaneous=True) - e) for e in exprs]
+
+
+def translation_invariant(model: PlanarModel) -> bool:
+    """True when shifting the plane leaves the equation unchanged for every parameter value: x -> x + c (and the
+    delayed or lagged position with it) changes neither the acceleration nor the memory integrand (no potential;
+    positions enter only through differences). Such a model has extra neutral roots: the translations. Where the
+    change vanishes only at some parameter values (a well of stiffness kappa = 0), theory.compiled generates it
+    so that the numerics decide at the values given."""
+    return all(d == 0 for d in translation_shift(model)[1])
