@@ -1,4 +1,5 @@
-"""Theory and numerics composed: the CLI (`cli`), `analyze` (`analysis`), progress on stderr (`progress`),
+"""Theory and numerics composed: the CLI (`cli`), `analyze` (`analysis`), branches of orbits (`branches`),
+progress on stderr (`progress`),
 the claims ledger (`ledger/`), the report and its figures (`report/`), and one derivation script per
 derivation (`scripts/`, `python -m rayleigh_walker.derivations.scripts.NAME`).
 

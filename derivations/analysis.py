@@ -144,7 +144,7 @@ class Analysis:
 def _verdict(st: ST.Stability) -> str:
     if st.stable:
         return "stable"
-    right = st.rightmost()
+    right = st.details.get("rightmost") or st.rightmost()      # a memory model: its neutral roots left out
     if abs(right.real) <= max(st.error, 1e-12) * max(1.0, abs(right)):
         return f"not asymptotically stable: a neutral root {right.real:+.3g}{right.imag:+.6g}i besides the rotation"
     return f"UNSTABLE: root {right.real:+.6g}{right.imag:+.6g}i"
@@ -155,10 +155,12 @@ def compile_model(model) -> C.CompiledModel:
     return C.of_model(model)
 
 
-def analyze(model, order: int = 3, check: bool = True, max_radius: float | None = None, **values) -> Analysis:
+def analyze(model, order: int = 3, check: bool = True, max_radius: float | None = None, tones: bool = True,
+            **values) -> Analysis:
     """The whole analysis of `model` (a PlanarModel, or a compiled one) at the parameter values given by name
     (the rest: the defaults). max_radius: for a memory model, the largest orbit radius sought (default: the
-    model's search radius)."""
+    model's search radius). check: the monodromy of A(t) as the independent check of the roots (ODE models);
+    tones: the tone expansion of x(t) to `order` (ODE models)."""
     if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= MAX_ORDER:
         raise ModelError(f"order={order!r}: allowed: a whole number from 1 to {MAX_ORDER}")
     cm = model if isinstance(model, C.CompiledModel) else compile_model(_planar(model))
@@ -169,7 +171,9 @@ def analyze(model, order: int = 3, check: bool = True, max_radius: float | None 
     for o in NC.orbits(cm, vals, dps=60):
         st = ST.stability(cm, o, vals, check=check)
         tt, why = (), ""
-        if cm.has_delay:
+        if not tones:
+            why = "not asked for"
+        elif cm.has_delay:
             why = "the tone expansion is for ODE models"
         else:
             try:

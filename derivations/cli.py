@@ -142,13 +142,14 @@ def build_parser() -> Parser:
     tn.add_argument("--json", action="store_true", help='print {"tones": [{"frequency", "decay", "order", "origin"}]}')
     orbit_parser(sub)
     analyze_parser(sub)
+    branches_parser(sub)
     for name, sp_ in sub.choices.items():
         run_options(sp_, sweeps=name in SWEEPS)
     return p
 
 
 #: the commands that map work over many tasks (numerics.methods.parallel): they take --workers and --scheduler
-SWEEPS = ("floquet", "reproduce")
+SWEEPS = ("floquet", "reproduce", "branches")
 
 
 def run_options(sp_, sweeps: bool) -> None:
@@ -303,6 +304,83 @@ def analyze_parser(sub):
     a.add_argument("--max-radius", type=float, metavar="R",
                    help="a memory model: the largest orbit radius sought, in the model's units, > 0 (default: the "
                         "model's search radius)")
+
+
+BRANCHES_HELP = """Branches of circular orbits against one parameter, with their stability.
+
+At N values of the varied parameter (LO and HI included, linearly spaced) every orbit is found and its
+stability decided as by `analyze` (without the tone expansion and the monodromy check), and the orbits of
+neighbouring values are joined into branches by continuity in radius. Each point is stable, unstable (a
+real root right of the imaginary axis) or oscillatory (unstable through a complex pair: the orbit wobbles;
+wobble_frequency is the frequency |Im s + sense Omega| of x(t) in the model's frame). The values run as
+tasks of one map (--workers, --scheduler); the result does not depend on where they ran.
+
+units: the model's own; sense +1 counter-clockwise; roots s of the co-rotating linearisation.
+output (--json): {"model", "vary": {"name", "lo", "hi", "n"}, "parameters", "values",
+  "branches": [{"sense", "points": [{"value", "radius", "orbital_frequency", "stable", "kind",
+  "rightmost_root": {"re", "im"}, "wobble_frequency"}]}]}.
+--plot FILE: radius against the parameter; stable solid, unstable dashed, oscillatory dotted.
+"""
+
+
+def branches_parser(sub):
+    from rayleigh_walker.theory.models import BUILTIN
+    b = sub.add_parser("branches", help="branches of orbits against one parameter, with their stability",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, description=BRANCHES_HELP)
+    which = b.add_mutually_exclusive_group(required=True)
+    which.add_argument("--model", choices=list(BUILTIN), metavar="NAME", help=f"a built-in model: {', '.join(BUILTIN)}")
+    which.add_argument("--model-file", metavar="PATH", help="a Python file that sets MODEL = PlanarModel(...)")
+    b.add_argument("--vary", required=True, metavar="NAME=LO:HI:N",
+                   help="the parameter varied, from LO to HI (LO < HI) at N values, 2 <= N <= 10^4")
+    b.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="another parameter's value (repeat for several); the rest keep the model's defaults")
+    b.add_argument("--max-radius", type=float, metavar="R",
+                   help="a memory model: the largest orbit radius sought, > 0 (default: the model's search radius)")
+    b.add_argument("--json", action="store_true", help="print JSON (see above)")
+    b.add_argument("--plot", metavar="FILE", help="write the figure (PNG)")
+
+
+def cmd_branches(args) -> int:
+    from rayleigh_walker.derivations import branches as BR
+    from rayleigh_walker.derivations.progress import counter
+    from rayleigh_walker.theory import compiled
+    from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
+    if args.plot:
+        _check_output_file("--plot", args.plot)
+    if args.max_radius is not None:
+        finite_real("max-radius", args.max_radius, positive=True)
+    given = _assignments(args.set)
+    source = ("builtin", args.model) if args.model else ("file", os.path.abspath(args.model_file))
+    cm = compiled.builtin(args.model) if args.model else compiled.from_file(args.model_file)
+    vary = BR.parse_vary(args.vary, cm.parameter_names)
+    if vary[0] in given:
+        raise ParameterError(f"--set {vary[0]}: also varied by --vary; allowed: one or the other")
+    cm.values(**given)
+    with counter("branches", vary[3], "value") as tick:
+        res = BR.branches(source, vary, given, args.max_radius, progress=tick)
+    if args.plot:
+        folder = _check_output_file("--plot", args.plot)
+        fd, tmp = tempfile.mkstemp(prefix=".rw-", suffix=".png", dir=folder)
+        os.close(fd)
+        try:
+            BR.plot(res, tmp, cm.units)
+            os.replace(tmp, args.plot)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+            raise
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return 0
+    v = res["vary"]
+    print(f"{res['model']}: {len(res['branches'])} branch(es) over {v['name']} in [{v['lo']:g}, {v['hi']:g}] "
+          f"({v['n']} values)")
+    for br in res["branches"]:
+        pts = br["points"]
+        kinds = sorted({p["kind"] for p in pts})
+        print(f"  sense {br['sense']:+d}: {len(pts)} points, {v['name']} {pts[0]['value']:.6g} to "
+              f"{pts[-1]['value']:.6g}, radius {pts[0]['radius']:.6g} to {pts[-1]['radius']:.6g}; {', '.join(kinds)}")
+    return 0
 
 
 def _assignments(items) -> dict:
@@ -639,7 +717,7 @@ def _where(args):
         yield
 
 
-COMMANDS = {"analyze": cmd_analyze, "orbit": cmd_orbit, "derive": cmd_derive, "reproduce": cmd_reproduce, "floquet": cmd_floquet, "transient": cmd_transient,
+COMMANDS = {"analyze": cmd_analyze, "branches": cmd_branches, "orbit": cmd_orbit, "derive": cmd_derive, "reproduce": cmd_reproduce, "floquet": cmd_floquet, "transient": cmd_transient,
             "spectrum": cmd_spectrum, "tones": cmd_tones}
 
 

@@ -59,3 +59,11 @@ def test_cli_scheduler_option_runs_the_sweep_on_the_cluster(cluster, capsys):
     serial = capsys.readouterr().out
     assert cli.main(argv + ["--scheduler", cluster.scheduler.address]) == 0
     assert capsys.readouterr().out == serial
+
+
+@pytest.mark.slow
+def test_dask_branches_equal_serial(cluster):
+    from rayleigh_walker.derivations import branches as BR
+    vary = ("Omega_b", 0.0, 1.0, 6)
+    serial = BR.branches(("builtin", "rotating-bath"), vary, {}, executor=None)
+    assert BR.branches(("builtin", "rotating-bath"), vary, {}, executor=cluster.get_executor()) == serial

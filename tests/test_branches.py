@@ -1,0 +1,73 @@
+"""`branches`: orbits at each value of a parameter, joined by continuity, with their stability; the same on any
+executor; bad --vary refused in one line."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from rayleigh_walker.derivations import branches as BR
+from rayleigh_walker.numerics.methods import branches as B
+from rayleigh_walker.numerics.methods import parallel
+
+
+def _cli(*argv):
+    return subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", "branches", *argv],
+                          capture_output=True, text=True)
+
+
+def test_join_follows_each_branch_and_splits_at_a_fold():
+    values = [0.0, 1.0, 2.0, 3.0]
+    # two branches of sense +1 (radii near 1 and near 3), one of sense -1; the upper one ends after value 2
+    pts = [[{"sense": 1, "radius": 1.0}, {"sense": 1, "radius": 3.0}, {"sense": -1, "radius": 2.0}],
+           [{"sense": 1, "radius": 3.1}, {"sense": 1, "radius": 1.05}, {"sense": -1, "radius": 2.1}],
+           [{"sense": 1, "radius": 1.1}, {"sense": 1, "radius": 3.2}, {"sense": -1, "radius": 2.2}],
+           [{"sense": 1, "radius": 1.15}, {"sense": -1, "radius": 2.3}]]
+    out = B.join(values, pts)
+    assert [b["sense"] for b in out] == [1, 1, -1]
+    assert [p["radius"] for p in out[0]["points"]] == [1.0, 1.05, 1.1, 1.15]
+    assert [p["radius"] for p in out[1]["points"]] == [3.0, 3.1, 3.2]
+    assert [p["value"] for p in out[2]["points"]] == values
+
+
+def test_kinds():
+    assert B.kind(True, -1 + 2j, 1.0) == "stable"
+    assert B.kind(False, 0.1 + 2j, 1.0) == "oscillatory"
+    assert B.kind(False, 0.1 + 0j, 1.0) == "unstable"
+
+
+def test_rotating_bath_branches_match_analyze_and_do_not_depend_on_the_executor(tmp_path):
+    from rayleigh_walker import analyze, models
+    vary = ("Omega_b", 0.0, 1.0, 5)
+    serial = BR.branches(("builtin", "rotating-bath"), vary, {"Gamma": 2.0}, executor=None)
+    with parallel.executor_for(2) as ex:
+        assert BR.branches(("builtin", "rotating-bath"), vary, {"Gamma": 2.0}, executor=ex) == serial
+    assert serial["values"] == [0.0, 0.25, 0.5, 0.75, 1.0]
+    assert [b["sense"] for b in serial["branches"]] == [1, -1]
+    for b in serial["branches"]:
+        assert len(b["points"]) == 5
+        for p in b["points"]:
+            res = analyze(models.get("rotating-bath"), check=False, tones=False, Gamma=2.0, Omega_b=p["value"])
+            (o,) = [o for o in res.orbits if o.orbit.sense == b["sense"]]
+            assert p["radius"] == o.orbit.radius and p["stable"] == o.stability.stable
+    res = _cli("--model", "rotating-bath", "--vary", "Omega_b=0:1:5", "--set", "Gamma=2", "--json", "--workers", "1",
+               "--plot", str(tmp_path / "b.png"))
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["branches"] == json.loads(json.dumps(serial["branches"]))
+    assert (tmp_path / "b.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("vary, what", [("nope=0:1:5", "not a parameter"), ("Omega_b=1:0:5", "LO"),
+                                        ("Omega_b=0:1:1", "N = 1"), ("Omega_b=0:1:20000", "N = 20000"),
+                                        ("Omega_b=0:1", "NAME=LO:HI:N"), ("Omega_b=0:1:x", "whole number"),
+                                        ("Omega_b=a:1:5", "Omega_b")])
+def test_bad_vary_is_one_line_and_exit_2(vary, what, tmp_path):
+    res = _cli("--model", "rotating-bath", "--vary", vary, "--plot", str(tmp_path / "b.png"))
+    assert res.returncode == 2 and what in res.stderr and "Traceback" not in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "b.png").exists()
+
+
+def test_set_of_an_unknown_name_is_refused():
+    res = _cli("--model", "rotating-bath", "--vary", "Omega_b=0:1:3", "--set", "nope=1")
+    assert res.returncode == 2 and "nope" in res.stderr and len(res.stderr.strip().splitlines()) == 1
