@@ -113,3 +113,41 @@ def test_the_translation_pair_is_there_without_a_well_and_not_with_one(rotating)
         assert all(abs(r - 1j * W) > 1e-6 * W and abs(r + 1j * W) > 1e-6 * W for r in o.stability.nonrotation)
     # the bath turns counter-clockwise: without a well the Coriolis force makes every free orbit clockwise
     assert {o.orbit.sense for o in rotating.orbits} == {-1}
+
+
+def test_a_memory_integrand_that_breaks_rotation_equivariance_is_refused_naming_it():
+    x, y, vx, vy, xs, ys, s = sp.symbols("x y v_x v_y x_s y_s sigma", real=True)
+    tau = sp.Symbol("tau", positive=True)
+    bad = PlanarModel(name="tilted-memory", position=(x, y), velocity=(vx, vy), acceleration=(-vx - x, -vy - y),
+                      parameters={tau: 2.0}, memory=(x - xs + ys**2, y - ys), lagged=(xs, ys), lag=s,
+                      weight=sp.exp(-s / tau), search={"radius": (0.0, 3.0), "speed": (0.0, 2.0)})
+    with pytest.raises(ModelError, match="memory integrand") as err:
+        analyze(bad)
+    assert "\n" not in str(err.value)
+
+
+def test_low_memory_radius_on_a_rotating_bath_is_derived():
+    from rayleigh_walker.theory.machinery import symbols as S
+    from rayleigh_walker.theory.paper import pathmemory as pm
+    d = pm.rotating_low_memory()
+    m_a = pm.low_memory_coefficients()["m_a"]
+    assert sp.simplify(d.equation.rhs - (1 + m_a / S.m)) == 0
+    # at the walking threshold beta = 2 the ratio is 1 + D T_M/m (A eliminated by the threshold)
+    assert sp.simplify(pm.rotating_low_memory_at_threshold() - (1 + pm.D * pm.T_M / S.m)) == 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("A, share", [(1.84e-6, 0.01), (1.93e-6, 0.15)])
+def test_exact_orbits_on_a_rotating_bath_approach_the_low_memory_radius_near_the_threshold(A, share):
+    """A drop with little drag (D = 1e-7 kg/s) walks at Me = 1, where m_a/m ~ 0.01: the exact orbit's
+    r 2 Omega_b/V tends to 1 + m_a/m as beta -> 2 (beta = 2.006 and 2.10: errors below 1% and 15% of m_a/m)."""
+    from rayleigh_walker.theory.paper import pathmemory as pm
+    given = dict(D=1e-7, A=A, Me=1.0)
+    p = PM.PathMemoryParameters.default(**given)
+    assert 2 < p.beta < 2.2
+    ratio = float(pm.rotating_low_memory().equation.rhs.subs({**pm.model().parameters, pm.A: A, pm.Me: 1.0}))
+    res = analyze(models.get("path-memory-rotating"), Omega_b=0.8, tones=False, check=False,
+                  max_radius=3 * p.free_speed / 1.6, **given)
+    (o,) = [o for o in res.orbits if o.stability.stable]
+    exact = o.orbit.radius * 2 * 0.8 / o.orbit.speed
+    assert abs(exact - ratio) <= share * (ratio - 1)

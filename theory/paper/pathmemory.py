@@ -819,3 +819,50 @@ def functions_recipe() -> dict:
     ]
     defaults = {str(k): float(v) for k, v in model().parameters.items()}
     return {"functions": fns, "payload": {"defaults": defaults}}
+
+
+# --- the rotating bath in the low-memory limit -------------------------------------------------------------
+
+Omega_b = sp.Symbol("Omega_b", positive=True)       # the bath's angular velocity (counter-clockwise)
+
+
+@lru_cache(maxsize=None)
+def rotating_low_memory() -> Derived:
+    """'path-memory-rotating-low-memory': on a bath rotating at Omega_b, the orbit of the low-memory reduction has
+    radius r = (1 + m_a/m) V/(2 Omega_b): over the inertial radius V/(2 Omega_b), the ratio 1 + m_a/m.
+
+    Premises: the low-memory force of the path memory (path-memory-low-memory: gamma_0 v (1 - |v|^2/V_0^2)
+    - m_a a, the added mass m_a from the T_M expansion) and the Coriolis force -2 m Omega_b z x v, which acts on
+    the drop's mass alone (the wave's added mass is not a body in the rotating frame). On a circle of radius r at
+    speed V (clockwise for Omega_b > 0) the radial balance is -m V^2/r = m_a V^2/r - 2 m Omega_b V, so
+    r 2 Omega_b/V = 1 + m_a/m with V the orbit's speed; the tangential balance makes V = V_0 only where the jerk
+    term c_j j = -c_j Omega^2 v of the expansion is negligible (it slows a curved path)."""
+    c = low_memory_coefficients()
+    r, V = sp.Symbol("r", positive=True), sp.Symbol("V", positive=True)
+    tr = Trace()
+    tr.premise("low-memory force -m_a a (path-memory-low-memory) and the Coriolis force -2 m Omega_b z x v on the "
+               "drop: the radial balance of a circle (r, V) in the bath's frame", sp.Eq(-S.m * V**2 / r,
+                                                                                      c["m_a"] * V**2 / r
+                                                                                      - 2 * S.m * Omega_b * V))
+    (r_sol,) = sp.solve(sp.Eq(-S.m * V**2 / r, c["m_a"] * V**2 / r - 2 * S.m * Omega_b * V), r)
+    tr.record("solve", "for r", r_sol)
+    ratio = sp.simplify(r_sol / (V / (2 * Omega_b)))
+    tr.record("simplify", "over the inertial radius V/(2 Omega_b) of the orbit's speed V", ratio)
+    if sp.simplify(ratio - (1 + c["m_a"] / S.m)) != 0:
+        raise RuntimeError(f"the low-memory radius ratio is not 1 + m_a/m: {ratio}")
+    # where the drop starts to walk (beta = 2, walking threshold), with A eliminated by the threshold
+    A_w = sp.solve(sp.Eq(group_values()[beta], 2), A)
+    if len(A_w) != 1:
+        raise RuntimeError(f"beta = 2 does not fix A uniquely: {A_w}")
+    at_threshold = sp.simplify(ratio.subs(A, A_w[0]))
+    tr.record("substitute", "at the walking threshold beta = 2 (A from it): the ratio there", at_threshold)
+    return tr.done("path-memory-rotating-low-memory",
+                   "beyond the paper: the orbital radius on a rotating bath over u_0/(2 Omega) in the low-memory "
+                   "limit (Fort et al. 2010; Bush, Oza & Molacek 2014: a boost of about 1.2-1.3)",
+                   sp.Eq(sp.Symbol("r") * 2 * Omega_b / sp.Symbol("V"), 1 + c["m_a"] / S.m), None,
+                   premises=("path-memory-low-memory",))
+
+
+def rotating_low_memory_at_threshold():
+    """1 + m_a/m at the walking threshold beta = 2, as derived in rotating_low_memory's last step."""
+    return rotating_low_memory().steps[-1].expr
