@@ -80,7 +80,8 @@ def _spec(model):
                         "latex": model.latex(), "has_delay": model.has_delay, "has_memory": model.has_memory,
                         "parameters": [[s.name, float(v), bool(s.is_positive), bool(s.is_nonnegative)]
                                        for s, v in model.parameters.items()],
-                        "search": {k: list(v) for k, v in model.search.items()},
+                        "search": {k: [float(sp.sympify(e).subs(model.parameters)) for e in v]
+                                   for k, v in model.search.items()},
                         "chiral": symmetry.is_chiral(model), "notes": notes,
                         "equations": [{"label": d.label, "paper": d.paper, "latex": d.latex(),
                                        "sympy": sp.srepr(d.equation), "steps": d.render_steps()} for d in equations],
@@ -91,6 +92,10 @@ def _spec(model):
         return len(fns) - 1
 
     pars = model.symbols
+    # a search range may be an expression in the parameters: generated, so that it follows the values given
+    payload["search_functions"] = {k: add(pars, [sp.sympify(e) for e in v], "math", False)
+                                   for k, v in model.search.items()
+                                   if any(sp.sympify(e).free_symbols for e in v)}
     if model.has_memory:
         _memory_spec(model, add, payload)
         return {"functions": fns, "payload": payload}
@@ -229,6 +234,13 @@ class CompiledModel:
     equations = property(lambda self: self.payload["equations"])
     notes = property(lambda self: list(self.payload["notes"]))
     search = property(lambda self: {k: tuple(v) for k, v in self.payload["search"].items()})
+
+    def search_at(self, values: dict) -> dict:
+        """The search ranges at these parameter values ({name: value}; expressions in the parameters evaluated)."""
+        out = dict(self.search)
+        for k, i in self.payload.get("search_functions", {}).items():
+            out[k] = tuple(float(v) for v in self.functions[i](*self.point(values)))
+        return out
     parameter_names = property(lambda self: tuple(p[0] for p in self.payload["parameters"]))
 
     def model(self):

@@ -45,7 +45,9 @@ from rayleigh_walker.theory.machinery.validation import ParameterError, finite_r
 
 GL_NODES = 12
 TAIL = 36.0                     # the lag cut, in decay lengths, where the period is longer (e^{-36} = 2e-16)
-SCAN_TAIL = 20.0                # the scan only brackets; Newton polishes at TAIL
+SCAN_TAIL = 14.0                # the scan only brackets (e^{-14} = 8e-7); Newton polishes at TAIL and REL
+SCAN_REL = 1e-7
+PROBE = 12                      # circles that decide the panel count of a large array of them
 REL = 1e-11                     # two panel counts agree to this, relative to the integrand's scale
 MAX_PANELS = 4096
 ETA = 0.5                       # zeros are sought right of -(1 - ETA) alpha
@@ -68,15 +70,18 @@ def _composite(length, panels: int):
     return t, np.tile(w, panels)[None, :] / panels * length
 
 
-def _converged(integrate, panels: int):
-    """integrate(panels) -> (values, scale) evaluated at doubling panel counts until two agree to REL x scale."""
+def _converged(integrate, panels: int, rel: float = REL, keep_coarse: bool = False):
+    """integrate(panels) -> (values, scale) at doubling panel counts until two agree to rel x scale; returns the
+    finer values and their panel count, or with keep_coarse the coarser ones, evaluated again so that
+    integrate's side effects (the nodes a Characteristic keeps for K(lambda)) are those of the count returned."""
     prev, scale = integrate(panels)
     while panels < MAX_PANELS:
-        panels *= 2
-        cur, scale = integrate(panels)
-        if np.all(np.abs(cur - prev) <= REL * np.maximum(scale, 1e-300)):
-            return cur, panels
-        prev = cur
+        cur, scale = integrate(2 * panels)
+        if np.all(np.abs(cur - prev) <= rel * np.maximum(scale, 1e-300)):
+            if keep_coarse:
+                return integrate(panels)[0], panels
+            return cur, 2 * panels
+        prev, panels = cur, 2 * panels
     raise RuntimeError(f"memory integrals not converged with {MAX_PANELS} panels")
 
 
@@ -153,7 +158,7 @@ class MemoryModel:
         return int(max(2, np.max(np.ceil(length / width))))
 
     # --- the balances ------------------------------------------------------------------------------------
-    def balances(self, R, V, tail: float = TAIL):
+    def balances(self, R, V, tail: float = TAIL, rel: float = REL):
         """(radial, tangential) balances at circles (R, V) (arrays, broadcast): a_x + V^2/R and a_y with the memory
         integrals, in the model's units of acceleration; both zero on an orbit."""
         R, V = np.broadcast_arrays(np.asarray(R, float), np.asarray(V, float))
@@ -164,26 +169,41 @@ class MemoryModel:
         fac = np.where(periodic, 1.0 / -np.expm1(-self.alpha * length), 1.0)
         loc = np.array([np.broadcast_to(v, R.shape) for v in self._local(R, V, *self.p)], float)
 
-        def integrate(panels):
-            sig, wt = _composite(length, panels)
+        def integrate(panels, k=slice(None)):
+            sig, wt = _composite(length[k], panels)
             wgt = wt * self.coef * np.exp(-self.alpha * sig)
-            b = [np.broadcast_to(e, sig.shape) for e in self._integrand(sig, R[:, None], V[:, None], *self.p)]
-            vals = np.array([np.sum(wgt * e, axis=1) * fac for e in b])
-            scale = np.array([np.sum(np.abs(wgt * e), axis=1) * fac for e in b]) + np.abs(loc) + V**2 / R
+            b = [np.broadcast_to(e, sig.shape) for e in self._integrand(sig, R[k, None], V[k, None], *self.p)]
+            vals = np.array([np.sum(wgt * e, axis=1) * fac[k] for e in b])
+            scale = np.array([np.sum(np.abs(wgt * e), axis=1) * fac[k] for e in b]) + np.abs(loc[:, k]) + \
+                V[k] ** 2 / R[k]
             return vals, scale
-        mem, _ = _converged(integrate, self._panels0(Omega, length))
+        P0 = self._panels0(Omega, length)
+        if R.size > PROBE:
+            # the panel width from a probe of PROBE circles spread over the array (the longest rule among them),
+            # then each circle with as many panels of that width as its rule needs, rounded up to a power of two,
+            # circles of one count evaluated together: a scan row costs about one rule, not two
+            k = np.unique(np.append(np.linspace(0, R.size - 1, PROBE).astype(int), np.argmax(length)))
+            _, P = _converged(lambda n: integrate(n, k), P0, rel)
+            width = float(np.max(length[k])) / P
+            counts = 2 ** np.ceil(np.log2(np.maximum(length / width, 1.0))).astype(int)
+            mem = np.empty((2, R.size))
+            for n in np.unique(counts):
+                idx = np.flatnonzero(counts == n)
+                mem[:, idx] = integrate(int(n), idx)[0]
+        else:
+            mem, _ = _converged(integrate, P0, rel)
         out = loc + mem
         return out[0].reshape(shape), out[1].reshape(shape)
 
-    def scaled(self, R, V, tail: float = TAIL):
+    def scaled(self, R, V, tail: float = TAIL, rel: float = REL):
         """The balances over V^2/R: dimensionless, zero on an orbit."""
-        rad, tan = self.balances(R, V, tail)
+        rad, tan = self.balances(R, V, tail, rel)
         c = np.asarray(V, float) ** 2 / np.asarray(R, float)
         return rad / c, tan / c
 
     # --- orbits ------------------------------------------------------------------------------------------
     def _speed_roots(self, R: float, speeds) -> list:
-        _, f = self.scaled(np.full(speeds.size, R), speeds, SCAN_TAIL)
+        _, f = self.scaled(np.full(speeds.size, R), speeds, SCAN_TAIL, SCAN_REL)
         i = np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)
         t = f[i] / (f[i] - f[i + 1])
         return list(speeds[i] + t * (speeds[i + 1] - speeds[i]))
@@ -218,7 +238,8 @@ class MemoryModel:
         lo, hi = speed_range
         speeds = np.linspace(max(lo, hi / N_SPEEDS), hi, N_SPEEDS)
         rows = [self._speed_roots(float(R), speeds) for R in Rs]
-        rad = [list(self.scaled(np.full(len(V), R), np.array(V), SCAN_TAIL)[0]) if V else [] for R, V in zip(Rs, rows)]
+        rad = [list(self.scaled(np.full(len(V), R), np.array(V), SCAN_TAIL, SCAN_REL)[0]) if V else []
+               for R, V in zip(Rs, rows)]
         found = []
         for i in range(len(Rs) - 1):
             a, b = rows[i], rows[i + 1]
@@ -320,7 +341,7 @@ class Characteristic:
             scale = np.concatenate([np.abs(B0) @ wgt, np.abs(B1) @ wgt]) * fac + 1e-300
             self.sig, self.wt, self.Md = sig, wt, Md
             return vals, scale
-        vals, self.panels = _converged(integrate, mm._panels0(np.array([Omega]), length, im_max))
+        vals, self.panels = _converged(integrate, mm._panels0(np.array([Omega]), length, im_max), keep_coarse=True)
         self.M0 = self.L0 + vals[:4].reshape(2, 2)
         self.M1 = self.L1 + vals[4:].reshape(2, 2)
 
@@ -361,10 +382,11 @@ class Characteristic:
         return float(abs(null[1]) / np.linalg.norm(null))
 
 
-def search_ranges(cm, max_radius: float | None = None):
+def search_ranges(cm, max_radius: float | None = None, values: dict | None = None):
     """(r_max, speed range) of the orbit search: max_radius (checked) or the model's search radius; the model's
-    search speed range. ParameterError where neither gives a radius, or the model gives no speed range."""
-    search = cm.search
+    search speed range, at the parameter values (a range may be an expression in them). ParameterError where
+    neither gives a radius, or the model gives no speed range."""
+    search = cm.search if values is None else cm.search_at(values)
     if max_radius is not None:
         r_max = finite_real("max-radius", max_radius, positive=True)
     elif "radius" in search:
@@ -379,7 +401,7 @@ def search_ranges(cm, max_radius: float | None = None):
 def analysis(cm, values: dict, max_radius: float | None = None, stability: bool = True) -> tuple[list, list]:
     """(orbits of sense +1 then -1, each ascending in radius, with their stability; notes)."""
     from dataclasses import replace
-    r_max, speeds = search_ranges(cm, max_radius)
+    r_max, speeds = search_ranges(cm, max_radius, values)
     mm = MemoryModel(cm, values, 1)
     found = mm.orbits(r_max, speeds)
     out = [mm.stability(o) for o in found] if stability else found

@@ -103,8 +103,6 @@ def _drop() -> dict:
 def model():
     """The path-memory model as a PlanarModel, the pipeline's input (the built-in 'path-memory' is this
     object): m x'' + D x' = -m g grad h - kappa x with the derived memory integrand, at the stated drop."""
-    import math
-
     from rayleigh_walker.theory.models.planar import PlanarModel
     drop = _drop()
     return PlanarModel(
@@ -115,9 +113,9 @@ def model():
         memory=tuple(memory_kernel()), lagged=LAGGED, lag=sigma, weight=weight(),
         description="the path-memory (integro-differential) model of Oza et al. (2013) in a harmonic well",
         units="SI: m, s, kg",
-        # orbits are sought up to 3 lambda_F, at speeds up to twice the bound V^2 <= 2 m g A/(D T_F) of the drop
-        search={"radius": (0.0, 3 * 4.75e-3), "speed": (0.0, 2 * math.sqrt(2 * drop[S.m] * drop[g] * drop[A]
-                                                                         / (drop[D] * drop[S.T_F])))},
+        # orbits are sought up to 3 lambda_F, at speeds up to 1.05 times the bound V^2 <= 2 m g A/(D T_F) of the
+        # tangential balance (D V^2 = (m g A/T_F)(1 - I_0), I_0 >= -1), at the values given
+        search={"radius": (0.0, 6 * sp.pi / S.k_F), "speed": (0.0, 1.05 * sp.sqrt(2 * S.m * g * A / (D * S.T_F)))},
         latex_names={D: "D", A: "A", Me: r"\mathrm{Me}", S.kappa: r"\kappa", S.k_F: "k_F", S.T_F: "T_F",
                      sigma: r"\sigma", xs: r"x(t-\sigma)", ys: r"y(t-\sigma)"},
     )

@@ -12,7 +12,6 @@ Coriolis force makes the model chiral. kappa = 0 by default: no well, the model 
 Defaults: the stated drop of theory.paper.pathmemory at Me = 20, Omega_b = 0.8 rad/s (our choice, within the
 experiments' 0.2-2 rad/s); orbits are sought up to 3 lambda_F.
 """
-import math
 
 import sympy as sp
 
@@ -34,6 +33,6 @@ MODEL = PlanarModel(
     memory=_still.memory, lagged=_still.lagged, lag=_still.lag, weight=_still.weight,
     description="the path-memory model on a bath rotating at Omega_b, in the bath's frame (Coriolis force)",
     units="SI: m, s, kg; Omega_b in rad/s",
-    search={"radius": (0.0, 3 * 2 * math.pi / float(_drop[S.k_F])), "speed": _still.search["speed"]},
+    search=dict(_still.search),
     latex_names={**dict(_still.latex_names), Omega_b: r"\Omega_b"},
 )
