@@ -225,3 +225,29 @@ def test_sigma_taylor_equals_sympy_series():
     for e in (B0[0, 0], Md[1, 0], Md[0, 1]):
         ref = sp.expand(sp.series(e, tpm.sigma, 0, 4).removeO())
         assert sp.expand(tpm.sigma_taylor(e, 4) - ref) == 0
+
+
+@pytest.mark.parametrize("kappa_M", [1.0, 1.5, 5.0])
+@pytest.mark.parametrize("beta", [2.3, 5.0, 10.0])
+def test_straight_walking_inline_decays_and_lateral_is_neutral(kappa_M, beta):
+    """Oza, Rosales & Bush (2013) Sec. 5, their Fig. 4: for every beta > 2 the in-line perturbations of the walking
+    state decay (no zero with Re > 0, a simple zero at 0: the translation) and the lateral ones are neutral (the
+    double zero at 0: translation and turn; none with Re > 0)."""
+    base = DROP()
+    T_M = base.m / (kappa_M * base.D)                       # kappa_M = m/(D T_M)
+    A = beta * base.D * base.T_F / (base.m * base.g * base.k_F**2 * T_M**2)   # beta = m g A k_F^2 T_M^2/(D T_F)
+    p = DROP(Me=T_M / base.T_F, A=A, kappa=1e-300)
+    assert p.kappa_M == pytest.approx(kappa_M) and p.beta == pytest.approx(beta)
+    sw = PM.straight_walking(p)
+    assert (sw.inline_right, sw.inline_at_zero) == (0, 1)
+    assert (sw.lateral_right, sw.lateral_at_zero) == (0, 2)
+
+
+def test_straight_walking_characteristic_functions_are_derived():
+    import sympy as sp
+    from rayleigh_walker.theory.paper import pathmemory as tpm
+    d = tpm.straight_walking()
+    steps = d["path-memory-straight-lateral"].render_steps()
+    assert "double" in steps and "F(0) = 0" in steps
+    F = d["path-memory-straight-inline"].equation.rhs
+    assert sp.simplify(F.subs(tpm.lam_s, 0)) == 0

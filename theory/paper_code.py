@@ -65,3 +65,12 @@ def pathmemory():
         return pm.functions_recipe()
     rec = generate("paper:pathmemory/functions", build)
     return {**dict(zip(PATHMEMORY, rec["functions"])), "defaults": rec["payload"]["defaults"]}
+
+
+def pathmemory_straight():
+    """(lambda, V, *PARAMS) -> (F_in, F_lat): the characteristic functions of straight walking (numpy complex),
+    theory.paper.pathmemory.straight_walking_recipe."""
+    def build():
+        from rayleigh_walker.theory.paper import pathmemory as pm
+        return pm.straight_walking_recipe()
+    return generate("paper:pathmemory/straight-walking", build)["functions"][0]

@@ -789,3 +789,56 @@ def quad_balances(R: float, Omega: float, p: PathMemoryParameters, epsrel: float
         lambda s: j0(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.exp(-s / T_M)) / T_M
     rad, tan = _residuals_of(R, Omega, Fr, I0, p)
     return float(rad), float(tan)
+
+
+# --- straight walking -------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class StraightWalking:
+    """The free walking state's zeros (theory.paper.pathmemory.straight_walking): for each direction, the zeros with
+    Re lambda > 0 outside the box of half-width `near` about 0 (`_count_right`), and those in that box, by the
+    argument principle. B bounds every zero with Re lambda >= 0: |F| >= m |lambda|^2 - D |lambda| - 2 m K, K >= integral
+    |k| e^{-sigma/T_M} (|J_1'| <= 1, |J_1(x)/x| <= 1/2)."""
+
+    kappa_M: float
+    beta: float
+    speed: float
+    bound: float
+    near: float
+    inline_right: int
+    inline_at_zero: int
+    lateral_right: int
+    lateral_at_zero: int
+
+
+RIGHT = 1e-2
+
+
+def _count_right(f, B: float, T_M: float, near: float) -> int:
+    """Zeros with Re lambda > 0 outside the box |lambda| <= near about 0: in [RIGHT/T_M, B] x [-B, B] and in the two
+    strips [1e-6/T_M, RIGHT/T_M] x +-[near, B]. No contour passes closer to the zeros at 0 than RIGHT/T_M or near
+    (a contour that grazes a double zero can be counted wrong)."""
+    from rayleigh_walker.numerics.methods.argument import count_zeros
+    h = 0.02 / T_M
+    boxes = ((RIGHT / T_M, B, -B, B), (1e-6 / T_M, RIGHT / T_M, near, B), (1e-6 / T_M, RIGHT / T_M, -B, -near))
+    return sum(count_zeros(f, box, n_initial=64, max_spacing=h, vectorised=True).count for box in boxes)
+
+
+def straight_walking(p: PathMemoryParameters) -> StraightWalking:
+    """Counts of the zeros of the in-line and lateral characteristic functions of the free walking state."""
+    if not p.walking:
+        raise ParameterError(f"{p._given()}: beta = {p.beta:.4g} <= 2, the drop does not walk; allowed: beta > 2")
+    F = paper_code.pathmemory_straight()
+    V = p.free_speed
+    C = p.g * p.A * p.k_F / p.T_F
+    K = C * p.k_F * p.T_M
+    B = 1.05 * (p.D + math.sqrt(p.D**2 + 8 * p.m**2 * K)) / (2 * p.m)
+    near = 0.02 / p.T_M
+    out = {}
+    for i, name in ((0, "inline"), (1, "lateral")):
+        def f(lam, i=i):
+            lam = np.asarray(lam, complex)
+            return np.broadcast_to(F(lam, V, *p.values())[i], lam.shape)
+        out[f"{name}_right"] = _count_right(f, B, p.T_M, near)
+        out[f"{name}_at_zero"] = _count(f, (-near, near, -near, near))
+    return StraightWalking(p.kappa_M, p.beta, V, B, near, **out)

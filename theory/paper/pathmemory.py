@@ -864,3 +864,72 @@ def rotating_low_memory() -> Derived:
 def rotating_low_memory_at_threshold():
     """1 + m_a/m at the walking threshold beta = 2, as derived in rotating_low_memory's last step."""
     return rotating_low_memory().steps[-1].expr
+
+
+# --- straight walking (Oza, Rosales & Bush 2013, Sec. 5) ----------------------------------------------------
+
+lam_s = sp.Symbol("lambda")
+V_s = sp.Symbol("V", positive=True)
+
+
+@lru_cache(maxsize=None)
+def straight_walking() -> dict[str, Derived]:
+    """'path-memory-straight-inline' and 'path-memory-straight-lateral': the characteristic functions of the free
+    walking state x = (V t, 0) without a well, in closed form.
+
+    Linearised about the straight path, d = x - x(t - sigma) = (V sigma, 0) + (delta(t) - delta(t - sigma)), the
+    memory force's Jacobian db/dd at (V sigma, 0) is diagonal: k_in(sigma) along the path, k_lat(sigma) across it
+    (SymPy's Jacobian of the derived b). A perturbation e^{lambda t} gives
+    F(lambda) = m lambda^2 + D lambda - m integral k(sigma) (1 - e^{-lambda sigma}) e^{-sigma/T_M} d sigma,
+    and the integrals are Laplace transforms at z = 1/T_M and 1/T_M + lambda (sympy.laplace_transform), analytic for
+    Re lambda > -1/T_M. lambda = 0 is a zero of both (a translation); the lateral one is a double zero (a turn of
+    the walking direction), by the free-walking balance D V = m integral b_x e^{-sigma/T_M}."""
+    b = memory_kernel()
+    dx, dy = sp.symbols("delta_x delta_y", real=True)
+    z = sp.Symbol("z", positive=True)
+    tr = Trace()
+    bd = tr.apply("substitute", "b in the chord d = x - x(t - sigma) (b depends on it alone)",
+                  lambda e: e.subs({x: xs + dx, y: ys + dy}), b)
+    if bd.free_symbols & {x, y, xs, ys}:
+        raise RuntimeError("the memory integrand depends on more than the chord")
+    J = tr.apply("differentiate", "the Jacobian db/dd at the straight path d = (V sigma, 0)",
+                 lambda e: e.jacobian([dx, dy]).subs({dy: 0}).subs({dx: V_s * sigma}).applyfunc(sp.simplify), bd)
+    if J[0, 1] != 0 or J[1, 0] != 0:
+        raise RuntimeError(f"the Jacobian of the straight path is not diagonal: {J}")
+    # the free-walking balance, to check the lateral double zero
+    bx = sp.simplify(bd[0].subs({dy: 0}).subs({dx: V_s * sigma}))
+    free = sp.simplify(sp.laplace_transform(bx, sigma, z, noconds=True).subs(z, 1 / T_M))
+    out = {}
+    for label, k, what in (("path-memory-straight-inline", J[0, 0], "along the path"),
+                           ("path-memory-straight-lateral", J[1, 1], "across the path")):
+        t2 = Trace(list(tr.steps))
+        k = sp.expand(k)
+        Lk = sp.simplify(sp.laplace_transform(k, sigma, z, noconds=True))
+        t2.record("integrate", f"Laplace transform of k {what}: integral k e^{{-z sigma}} d sigma", Lk)
+        F = sp.expand(S.m * lam_s**2 + D * lam_s - S.m * (Lk.subs(z, 1 / T_M) - Lk.subs(z, 1 / T_M + lam_s)))
+        t2.record("identify", "F(lambda) = m lambda^2 + D lambda - m (L k(1/T_M) - L k(1/T_M + lambda))", F)
+        at0 = sp.simplify(F.subs(lam_s, 0))
+        slope = sp.simplify(sp.diff(F, lam_s).subs(lam_s, 0))
+        if at0 != 0:
+            raise RuntimeError(f"lambda = 0 is not a zero of {label}: {at0}")
+        t2.record("check", "F(0) = 0: the translation", at0)
+        if label.endswith("lateral"):
+            # F'(0) = D - (m/V) integral b_x e^{-sigma/T_M}: zero on the free-walking balance D V = m integral ...
+            on_balance = sp.simplify(slope.subs(D, S.m * free / V_s))
+            if on_balance != 0:
+                raise RuntimeError(f"the lateral zero at lambda = 0 is not double: F'(0) = {on_balance}")
+            t2.record("check", "F'(0) = 0 on the free-walking balance D V = m integral b_x e^{-sigma/T_M}: a double "
+                      "zero (the turn of the walking direction)", on_balance)
+        else:
+            t2.record("identify", "F'(0), in general not zero: a simple zero", slope)
+        out[label] = t2.done(label, f"beyond the paper: Oza, Rosales & Bush (2013) Sec. 5, the walking state's "
+                             f"perturbations {what}", sp.Eq(sp.Function("F")(lam_s), F), None,
+                             premises=("path-memory-force",))
+    return out
+
+
+def straight_walking_recipe() -> dict:
+    """(lambda, V, *PARAMS) -> (F_in, F_lat), numpy complex (the closed forms of straight_walking)."""
+    d = straight_walking()
+    exprs = [d["path-memory-straight-inline"].equation.rhs, d["path-memory-straight-lateral"].equation.rhs]
+    return {"functions": [((lam_s, V_s) + PARAMS, exprs, ["numpy", "scipy"], True)]}
