@@ -749,7 +749,7 @@ def derive() -> dict[str, Derived]:
     co = [Derived(f"path-memory-{d.label}", d.paper, d.equation, d.steps, d.comparison, d.premises)
           for d in corotating.derive(model(), 1).values()]
     out = [force(), groups(), free_speed(), walking_threshold(), *low_memory().values(), orbit_balances(),
-           prefactor(), *co, short_memory()]
+           prefactor(), *co, short_memory(), *straight_walking().values(), rotating_low_memory()]
     return {d.label: d for d in out}
 
 
