@@ -151,3 +151,10 @@ def test_exact_orbits_on_a_rotating_bath_approach_the_low_memory_radius_near_the
     (o,) = [o for o in res.orbits if o.stability.stable]
     exact = o.orbit.radius * 2 * 0.8 / o.orbit.speed
     assert abs(exact - ratio) <= share * (ratio - 1)
+
+
+def test_a_memory_beyond_the_stated_maximum_is_refused_in_one_line():
+    res = subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", "analyze", "--model", "path-memory",
+                          "--set", "Me=1e6"], capture_output=True, text=True)
+    assert res.returncode == 2 and "memory time" in res.stderr and "at most 40" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1

@@ -53,6 +53,10 @@ MAX_PANELS = 4096
 ETA = 0.5                       # zeros are sought right of -(1 - ETA) alpha
 STAGES = (1 / 16, 1.0)          # a narrow box first, then the whole region
 N_RADII, N_SPEEDS = 90, 160
+#: the longest memory analysed, in units of the search's crossing time r_max/v_max: for the stated drop of the
+#: path memory (r_max = 3 lambda_F, v_max = 1.05 sqrt(2 m g A/(D T_F))) 40 is Me = 1380; Me = 1000 took 132 s and
+#: 1.4 GB on 2 cores (benchmarks/bench_memory.py), Me = 100 about 20 s
+MAX_MEMORY = 40.0
 
 
 @lru_cache(maxsize=None)
@@ -403,6 +407,12 @@ def analysis(cm, values: dict, max_radius: float | None = None, stability: bool 
     from dataclasses import replace
     r_max, speeds = search_ranges(cm, max_radius, values)
     mm = MemoryModel(cm, values, 1)
+    crossing = r_max / speeds[1]
+    if 1.0 / mm.alpha > MAX_MEMORY * crossing:
+        raise ParameterError(f"the memory time 1/alpha = {1 / mm.alpha:.4g} is {1 / (mm.alpha * crossing):.4g} times "
+                             f"the search's crossing time r_max/v_max = {crossing:.4g}; allowed: at most {MAX_MEMORY:g} "
+                             "times (the stability search's cost grows with the memory: zeros crowd towards the "
+                             "imaginary axis)")
     found = mm.orbits(r_max, speeds)
     out = [mm.stability(o) for o in found] if stability else found
     if cm.chiral:
