@@ -28,6 +28,7 @@ benchmark: $(VENV)/.installed-test
 	$(BIN)/python benchmarks/bench_analyze.py
 	$(BIN)/python benchmarks/bench_derive.py
 	$(BIN)/python benchmarks/bench_floquet.py
+	$(BIN)/python benchmarks/bench_memory.py
 	$(BIN)/python benchmarks/bench_onebounce.py
 	$(BIN)/python benchmarks/bench_pathmemory.py
 	$(BIN)/python benchmarks/bench_reproduce.py

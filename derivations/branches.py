@@ -93,7 +93,12 @@ def plot(result: dict, path: str, units: str = "") -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    keys = {s: sorted((p["value"], p["radius"]) for b in result["branches"] if b["sense"] == s for p in b["points"])
+            for s in (1, -1)}
+    mirrored = keys[1] == keys[-1]                   # an achiral model: the clockwise orbits are the mirror images
     for b in result["branches"]:
+        if mirrored and b["sense"] == -1:
+            continue
         colour = "C0" if b["sense"] == 1 else "C3"
         pts = b["points"]
         for p, q in zip(pts, pts[1:]):
@@ -110,8 +115,11 @@ def plot(result: dict, path: str, units: str = "") -> None:
         ax.plot([], [], color="k", ms=4, label={"stable": "stable", "unstable": "unstable (real root)",
                                                "oscillatory": "unstable, oscillatory (wobbling)"}[k],
                 **STYLE[k], **m)
-    ax.plot([], [], color="C0", label="sense +1 (counter-clockwise)")
-    ax.plot([], [], color="C3", label="sense -1")
+    if mirrored:
+        ax.plot([], [], color="C0", label="sense +1 and -1 (mirror images)")
+    else:
+        ax.plot([], [], color="C0", label="sense +1 (counter-clockwise)")
+        ax.plot([], [], color="C3", label="sense -1")
     v = result["vary"]
     ax.set_xlabel(v["name"])
     ax.set_ylabel("orbit radius")
