@@ -66,9 +66,9 @@ def _legendre(n: int):
     return (x + 1) / 2, w / 2          # on [0, 1]
 
 
-def _composite(length, panels: int):
-    """Nodes and weights of the composite rule on [0, length] (length (k,) -> arrays (k, panels * GL_NODES))."""
-    x, w = _legendre(GL_NODES)
+def composite_rule(length, panels: int, n: int = GL_NODES):
+    """Nodes and weights of the composite Gauss-Legendre rule on [0, length] (length (k,) -> arrays (k, panels n))."""
+    x, w = _legendre(n)
     length = np.asarray(length, float)[:, None]
     t = ((np.arange(panels)[:, None] + x[None, :]).ravel() / panels)[None, :] * length
     return t, np.tile(w, panels)[None, :] / panels * length
@@ -87,6 +87,31 @@ def _converged(integrate, panels: int, rel: float = REL, keep_coarse: bool = Fal
             return cur, 2 * panels
         prev, panels = cur, 2 * panels
     raise RuntimeError(f"memory integrals not converged with {MAX_PANELS} panels")
+
+
+def newton_orbit(F, a0: float, b0: float, tol: float = 1e-13, maxiter: int = 30, positive: bool = False):
+    """(a, b, F(a, b)) polished by Newton's method on F(v) -> 2 residuals, with a central finite-difference
+    Jacobian (steps 1e-7 of each unknown), until every step is below tol of its unknown; with `positive`, stop
+    when an unknown leaves (0, oo). Hand-written: scipy.optimize.root would not take the relative stopping rule
+    per unknown that the orbits are polished to, nor stop at the boundary of the physical region."""
+    x = np.array([a0, b0], float)
+    f = F(x)
+    for _ in range(maxiter):
+        J = np.empty((2, 2))
+        for j in range(2):
+            h = 1e-7 * x[j]
+            xp, xm = x.copy(), x.copy()
+            xp[j] += h
+            xm[j] -= h
+            J[:, j] = (F(xp) - F(xm)) / (2 * h)
+        step = np.linalg.solve(J, -f)
+        x = x + step
+        if positive and not np.all(x > 0):
+            break
+        f = F(x)
+        if np.all(np.abs(step) <= tol * np.abs(x)):
+            break
+    return float(x[0]), float(x[1]), f
 
 
 @dataclass(frozen=True)
@@ -174,7 +199,7 @@ class MemoryModel:
         loc = np.array([np.broadcast_to(v, R.shape) for v in self._local(R, V, *self.p)], float)
 
         def integrate(panels, k=slice(None)):
-            sig, wt = _composite(length[k], panels)
+            sig, wt = composite_rule(length[k], panels)
             wgt = wt * self.coef * np.exp(-self.alpha * sig)
             b = [np.broadcast_to(e, sig.shape) for e in self._integrand(sig, R[k, None], V[k, None], *self.p)]
             vals = np.array([np.sum(wgt * e, axis=1) * fac[k] for e in b])
@@ -213,28 +238,10 @@ class MemoryModel:
         return list(speeds[i] + t * (speeds[i + 1] - speeds[i]))
 
     def _newton(self, R0: float, V0: float, tol: float = 1e-13):
-        x = np.array([R0, V0], float)
-
         def F(v):
             rad, tan = self.scaled(v[0], v[1])
             return np.array([float(tan), float(rad)])
-        f = F(x)
-        for _ in range(40):
-            J = np.empty((2, 2))
-            for j in range(2):
-                h = 1e-7 * x[j]
-                xp, xm = x.copy(), x.copy()
-                xp[j] += h
-                xm[j] -= h
-                J[:, j] = (F(xp) - F(xm)) / (2 * h)
-            step = np.linalg.solve(J, -f)
-            x = x + step
-            if not np.all(x > 0):
-                break
-            f = F(x)
-            if np.all(np.abs(step) <= tol * np.abs(x)):
-                break
-        return float(x[0]), float(x[1]), f
+        return newton_orbit(F, R0, V0, tol, maxiter=40, positive=True)
 
     def orbits(self, r_max: float, speed_range: tuple) -> list[MemoryOrbit]:
         """Every orbit with radius in (0, r_max] and speed in speed_range, ascending in radius (no stability)."""
@@ -336,7 +343,7 @@ class Characteristic:
         fac = 1.0 / -math.expm1(-a * self.L) if self.periodic else 1.0
 
         def integrate(panels):
-            sig, wt = _composite(length, panels)
+            sig, wt = composite_rule(length, panels)
             sig, wt = sig[0], wt[0]
             B0, B1, Md = (np.array([np.broadcast_to(e, sig.shape) for e in blk], float)
                           for blk in mm._kernels(sig, R, Omega, *mm.p))

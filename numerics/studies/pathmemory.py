@@ -39,12 +39,13 @@ from functools import lru_cache, cached_property
 import numpy as np
 
 from rayleigh_walker.numerics.methods.argument import count_in_box as _count, find_zeros
+from rayleigh_walker.numerics.methods import memory_orbits as MO
+from rayleigh_walker.numerics.methods.memory_orbits import composite_rule, newton_orbit
 from rayleigh_walker.numerics.methods.parallel import DEFAULT
 from rayleigh_walker.numerics.studies.rayleigh import compiled_model as rayleigh_model
 from rayleigh_walker.theory import paper_code
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
-GL_NODES = 12
 TAIL = 36.0
 ETA = 0.5                       # roots are sought right of -(1 - ETA)/T_M
 STAGES = (1 / 16, 1.0)          # stability_of looks right of -(1 - ETA)/T_M times these, in turn
@@ -58,20 +59,12 @@ def _fn():
     return paper_code.pathmemory()
 
 
-@lru_cache(maxsize=None)
-def _legendre(n: int):
-    from scipy.special import roots_legendre
-    x, w = roots_legendre(n)
-    return (x + 1) / 2, w / 2          # on [0, 1]
+GL_NODES = MO.GL_NODES          # nodes per panel, read at each call (a check may double it)
 
 
-def _composite(length, panels: int, n: int = GL_NODES):
-    """Nodes and weights of the composite rule on [0, length] (length: array (k,) -> (k, panels * n))."""
-    x, w = _legendre(n)
-    edges = np.arange(panels)[:, None] + x[None, :]
-    t = (edges.ravel() / panels)[None, :] * np.asarray(length, float)[:, None]
-    wt = np.tile(w, panels)[None, :] / panels * np.asarray(length, float)[:, None]
-    return t, wt
+def _composite(length, panels: int):
+    """The composite Gauss-Legendre rule on [0, length] with GL_NODES nodes a panel (numerics.methods.memory_orbits)."""
+    return composite_rule(length, panels, GL_NODES)
 
 
 # --- parameters ------------------------------------------------------------------------------------
@@ -306,26 +299,10 @@ def _radius_scan(p: PathMemoryParameters, max_radius: float | None, per_waveleng
 
 def _newton_orbit(R0: float, W0: float, p: PathMemoryParameters, tol: float = 1e-13):
     """Polish (R, Omega) on both balances by Newton's method with a finite-difference Jacobian."""
-    x = np.array([R0, W0], float)
-
     def F(v):
         rad, tan = residuals(v[0], v[1], p)
         return np.array([float(tan), float(rad)])
-    f = F(x)
-    for _ in range(30):
-        J = np.empty((2, 2))
-        for j in range(2):
-            h = 1e-7 * x[j]
-            xp, xm = x.copy(), x.copy()
-            xp[j] += h
-            xm[j] -= h
-            J[:, j] = (F(xp) - F(xm)) / (2 * h)
-        step = np.linalg.solve(J, -f)
-        x = x + step
-        f = F(x)
-        if np.all(np.abs(step) <= tol * np.abs(x)):
-            break
-    return float(x[0]), float(x[1]), f
+    return newton_orbit(F, R0, W0, tol)
 
 
 def orbits(p: PathMemoryParameters, max_radius: float | None = None, per_wavelength: int = 30,
