@@ -1,8 +1,9 @@
 """Path-memory model: every circular orbit up to 3 lambda_F and its stability, against a plain reference; the
 integrator's cost per orbital period.
 
-1. The stated drop of theory/models/builtin/path_memory.py at Me = 40. The toolkit (`numerics.studies.pathmemory.orbits`:
-   composite Gauss-Legendre memory integrals reduced to one period, a vectorised scan, Newton on both
+1. The stated drop of theory/models/builtin/path_memory.py at Me = 40. The toolkit (`numerics.studies.pathmemory.orbits`, which runs
+   numerics.methods.memory_orbits on the built-in model: composite Gauss-Legendre memory integrals reduced to one
+   period, a vectorised scan, Newton on both
    balances, then the characteristic roots by the argument principle) against a plain reference timed in
    the same run: the same radius grid, the tangential balance scanned in the orbital frequency and both
    balances solved by scipy brentq (nested: Omega at each R, then R), every memory integral by scipy quad
@@ -23,10 +24,11 @@ import numpy as np
 from scipy.integrate import IntegrationWarning
 from scipy.optimize import brentq
 
+from rayleigh_walker.numerics.methods import memory_orbits as MO
 from rayleigh_walker.numerics.studies import pathmemory as PM
 
 ME = 40.0
-SCAN = 120             # frequency-grid points of the tangential scan, as numerics.studies.pathmemory._u_roots
+SCAN = 120             # frequency-grid points of the reference's tangential scan
 
 
 def reference_orbits(p, r_max, per_wavelength=30, epsrel=1e-10):
@@ -106,9 +108,9 @@ def orbits_benchmark():
               f"reference {[round(R / p.lambda_F, 4) for R, _ in ref]} (R/lambda_F)")
     # the rightmost roots on a doubled rule
     worst = 0.0
-    base_nodes = PM.GL_NODES
+    base_nodes = MO.GL_NODES
     try:
-        PM.GL_NODES = 2 * base_nodes
+        MO.GL_NODES = 2 * base_nodes
         for o in stab:
             if o.rightmost is None:
                 continue
@@ -118,7 +120,7 @@ def orbits_benchmark():
             scale = abs(complex(ch(complex(z.real, z.imag + 0.1 * max(1.0, abs(z.imag))))))
             worst = max(worst, abs(complex(ch(z))) / scale)
     finally:
-        PM.GL_NODES = base_nodes
+        MO.GL_NODES = base_nodes
     print(f"  rightmost roots on a doubled quadrature rule: |P(root)|/|P(root + 0.1i|root|)| <= {worst:.1e}")
     print("  R/lambda_F, stable, rightmost root [1/s]:")
     for o in stab:

@@ -16,17 +16,23 @@ from rayleigh_walker.theory.machinery.validation import ModelError
 @pytest.mark.slow
 @pytest.mark.parametrize("Me", [10.0, 20.0, 40.0])
 def test_analyze_path_memory_gives_the_orbits_and_roots_of_the_orbit_command(Me):
-    ref = PM.orbits(PM.PathMemoryParameters.default(Me=Me))
+    """The `orbit` shortcut (SI options, the study's parameters) prints analyze's numbers; both are one code path,
+    so the orbits are also checked against the balances by scipy quad, period by period (independent)."""
+    out = subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", "orbit", "--model", "path-memory",
+                          "--memory", str(Me), "--json", "--quiet"], capture_output=True, text=True, check=True)
+    ref = json.loads(out.stdout)["orbits"]
     res = analyze(models.get("path-memory"), Me=Me)
     mine = [o for o in res.orbits if o.orbit.sense == 1]
     assert len(mine) == len(ref) > 0
+    p = PM.PathMemoryParameters.default(Me=Me)
     for o, r in zip(mine, ref):
-        assert o.orbit.radius == pytest.approx(r.radius, rel=1e-9)
-        assert o.orbit.orbital_frequency == pytest.approx(r.orbital_frequency, rel=1e-9)
-        assert o.stability.stable == r.stable
-        right = o.as_json()["rightmost_root"]
-        assert complex(right["re"], right["im"]) == pytest.approx(r.rightmost, rel=1e-7, abs=1e-9)
+        assert o.orbit.radius == pytest.approx(r["radius"], rel=1e-12)
+        assert o.orbit.orbital_frequency == pytest.approx(r["orbital_frequency"], rel=1e-12)
+        assert o.stability.stable == r["stable"]
+        assert o.as_json()["rightmost_root"] == pytest.approx(r["rightmost_root"], rel=1e-12)
         assert o.stability.rotation_alignment == pytest.approx(1.0, abs=1e-6)   # C(0) (0, 1) = 0: the rotation
+        rad, tan = PM.quad_balances(o.orbit.radius, o.orbit.orbital_frequency, p)
+        assert abs(rad) < 1e-9 and abs(tan) < 1e-9
     # achiral: the clockwise orbits are the mirror images, with the same roots
     assert [o.orbit.radius for o in res.orbits if o.orbit.sense == -1] == [o.orbit.radius for o in mine]
 
@@ -158,3 +164,10 @@ def test_a_memory_beyond_the_stated_maximum_is_refused_in_one_line():
                           "--set", "Me=1e6"], capture_output=True, text=True)
     assert res.returncode == 2 and "memory time" in res.stderr and "at most 40" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_the_orbit_shortcut_refuses_the_same_memory_in_one_line():
+    res = subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", "orbit", "--model", "path-memory",
+                          "--memory", "1e6", "--json"], capture_output=True, text=True)
+    assert res.returncode == 2 and "memory time" in res.stderr and "at most 40" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and not res.stdout

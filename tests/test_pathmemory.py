@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from rayleigh_walker.numerics.studies import pathmemory as PM
+from rayleigh_walker.numerics.methods import memory_orbits as MO
 from rayleigh_walker.numerics.methods.argument import count_zeros
 
 DROP = PM.PathMemoryParameters.default            # the stated drop of theory/models/builtin/path_memory.py
@@ -77,9 +78,9 @@ def test_calibration_gives_the_asked_speed_and_tv():
 def test_orbit_integrals_converge_when_the_rule_is_doubled(monkeypatch):
     p = DROP(Me=40.0)
     R, W = 1.5 * p.lambda_F, 2.0
-    base = PM.orbit_integrals(R, W, p)
-    monkeypatch.setattr(PM, "GL_NODES", 2 * PM.GL_NODES)
-    fine = PM.orbit_integrals(R, W, p)
+    base = PM.residuals(R, W, p)
+    monkeypatch.setattr(MO, "GL_NODES", 2 * MO.GL_NODES)
+    fine = PM.residuals(R, W, p)
     for a, b in zip(base, fine):
         assert float(a) == pytest.approx(float(b), rel=1e-11, abs=1e-11 * abs(float(b)) + 1e-300)
 
@@ -123,7 +124,7 @@ def test_counted_zeros_equal_the_polished_ones(maps):
 def test_the_narrow_box_finds_the_rightmost_root_of_the_full_one(maps, monkeypatch):
     p = DROP(Me=10.0)
     o = maps[10.0][0]
-    monkeypatch.setattr(PM, "STAGES", (1.0,))
+    monkeypatch.setattr(MO, "STAGES", (1.0,))
     full = PM.stability_of(PM.Orbit(o.radius, o.orbital_frequency, o.speed), p)
     assert full.stable == o.stable
     assert abs(full.rightmost - o.rightmost) < 1e-8 * abs(o.rightmost)

@@ -17,6 +17,7 @@ Lyness, Math. Comp. 21 (1967) 543; Kravanja & Van Barel, LNM 1727 (2000)).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Callable
 
@@ -48,6 +49,9 @@ def _edges(box, n, max_spacing):
     return np.concatenate(out)
 
 
+CHUNK = 2048                    # contour points a vectorised f is called with at once
+
+
 def count_zeros(f: Callable, box, n_initial: int = 64, max_step: float = 0.5, max_points: int = 400000,
                 tolerance: float = 0.05, max_spacing: float | None = None, vectorised: bool = False) -> ZeroCount:
     """Number of zeros of the analytic f in box = (re_min, re_max, im_min, im_max), with multiplicity.
@@ -65,7 +69,9 @@ def count_zeros(f: Callable, box, n_initial: int = 64, max_step: float = 0.5, ma
                          "im_min < im_max, all finite")
     zs = list(_edges((a, b, c, d), max(4, int(n_initial)), max_spacing))
     if vectorised:
-        vals = [complex(v) for v in np.asarray(f(np.array(zs)), complex)]
+        # in chunks: a characteristic function's evaluation holds (points x quadrature nodes) numbers at once
+        pts = np.array(zs)
+        vals = [complex(v) for i in range(0, pts.size, CHUNK) for v in np.asarray(f(pts[i:i + CHUNK]), complex)]
     else:
         vals = [complex(f(z)) for z in zs]
     evaluations = len(vals)
@@ -129,8 +135,11 @@ def find_zeros(f, box, depth: int = 0) -> list:
     if n == 1 or depth > 40:
         z0 = complex((a + b) / 2, (c + d) / 2)
         try:
-            z = complex(newton(lambda zz: complex(f(zz)), z0, x1=z0 + 1e-3 * complex(b - a, d - c), tol=1e-14 *
-                               max(1.0, abs(z0)), maxiter=200))
+            # a secant that leaves the box may overflow on the way: harmless, the result is checked below
+            with np.errstate(over="ignore", invalid="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                z = complex(newton(lambda zz: complex(f(zz)), z0, x1=z0 + 1e-3 * complex(b - a, d - c), tol=1e-14 *
+                                   max(1.0, abs(z0)), maxiter=200))
         except (RuntimeError, OverflowError, ZeroDivisionError):
             z = None
         inside = z is not None and a - 1e-9 * (b - a) <= z.real <= b + 1e-9 * (b - a) and \

@@ -1,34 +1,20 @@
 """The path-memory model in numbers: free walking, every circular orbit up to a radius, their stability, and
 an integrator for the integro-differential equation (SI units throughout).
 
-Everything evaluated here is generated code from theory.paper.pathmemory (theory.paper_code.pathmemory): the groups,
-the closed-form free speed, the orbit integrands, the co-rotating kernels and the memory kernel.
+What is specific to this model lives here: its parameters (PathMemoryParameters: the stated drop, the paper's drop
+calibrated at a memory, the groups beta, kappa_M, the threshold and the free speed), the paper's normalisation of
+the balances, the SI options of `orbit --model path-memory`, the calibrated path, the well-stiffness branches and
+the history integrator. The orbits and their stability are not: they are those of any memory model
+(numerics.methods.memory_orbits) run on the built-in `path-memory` model at the drop's values, so that `orbit
+--model path-memory` and `analyze --model path-memory` are one code path. Generated code of the paper's own
+derivations comes from theory.paper.pathmemory (theory.paper_code.pathmemory): groups, free speed, prefactor, the
+memory kernel of the integrator.
 
-Memory integrals on an orbit. On a circle the integrands are periodic in the lag sigma with the orbital
-period T = 2 pi/Omega (the chord x(t) - x(t - sigma) is), so with z = 1/T_M + lambda (Re z > 0)
-
-    integral_0^oo f(sigma) e^{-z sigma} d sigma = integral_0^T f e^{-z sigma} d sigma / (1 - e^{-z T})      (exact),
-
-evaluated by composite Gauss-Legendre quadrature over one period (`GL_NODES` nodes per panel: exact for
-polynomials of degree 2 GL_NODES - 1 on each panel; panels no wider than T_M and than half the period of the
-fastest oscillation of the integrand, the chord's Bessel argument or e^{-i Im(lambda) sigma}: the rule's
-error on e^{i theta} over half a turn is ~1e-19). Where the
-period is longer than `TAIL` memory times over the region's decay rate, the integral is cut at that length
-instead and the tail is bounded by e^{-TAIL} times the integrand's bound (a relative 2e-16 for TAIL = 36).
-
-Why hand-written quadrature: scipy.integrate.quad integrates one integrand at a time, while the orbit scan
-and the contour integrals need the same integrals at thousands of (R, Omega) or lambda at once, on a
-periodic integrand whose period is known; the composite rule is vectorised over all of them (the nodes
-are scipy.special.roots_legendre's).
-
-Orbits: for each radius of a grid the tangential balance D (R Omega)^2 = (m g A/T_F)(1 - (1/T_M) integral
-J_0 e^{-sigma/T_M}) (derived J_0 form) is scanned in the orbital speed for every sign change and solved
-(brentq); the roots of neighbouring radii are joined into branches, along which the radial balance
-kappa R = m R Omega^2 + F_r changes sign at the orbits, which are then polished by Newton's method on both
-balances. Stability: the characteristic function det C(lambda) of the co-rotating linearisation (derived,
-theory.steps.corotating) is entire after the periodic reduction's factor is multiplied in; its zeros in the box
-Re lambda in [-(1 - ETA)/T_M, B], |Im lambda| <= B (B bounds every zero there) are counted by the argument
-principle (numerics.methods.argument), located by bisecting the box and polished by Newton (scipy.optimize.newton).
+Orbits (memory_orbits): on a grid of per_wavelength radii a Faraday wavelength and of speeds in the model's search
+range, the tangential balance's sign changes are joined across radii and the radial balance's sign changes along
+them are polished by Newton's method; memory integrals reduced exactly to one orbital period and evaluated by a
+converged composite Gauss-Legendre rule. Stability: the zeros of the entire characteristic function right of
+-(1 - memory_orbits.ETA)/T_M counted by the argument principle, located and polished.
 """
 from __future__ import annotations
 
@@ -38,17 +24,14 @@ from functools import lru_cache, cached_property
 
 import numpy as np
 
-from rayleigh_walker.numerics.methods.argument import count_in_box as _count, find_zeros
+from rayleigh_walker.numerics.methods.argument import count_in_box as _count
 from rayleigh_walker.numerics.methods import memory_orbits as MO
-from rayleigh_walker.numerics.methods.memory_orbits import composite_rule, newton_orbit
 from rayleigh_walker.numerics.methods.parallel import DEFAULT
 from rayleigh_walker.numerics.studies.rayleigh import compiled_model as rayleigh_model
 from rayleigh_walker.theory import paper_code
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
 TAIL = 36.0
-ETA = 0.5                       # roots are sought right of -(1 - ETA)/T_M
-STAGES = (1 / 16, 1.0)          # stability_of looks right of -(1 - ETA)/T_M times these, in turn
 NAMES = ("m", "D", "A", "k_F", "T_F", "Me", "kappa", "g")
 UNITS = {"m": "kg", "D": "kg/s", "A": "m", "k_F": "1/m", "T_F": "s", "Me": "", "kappa": "N/m", "g": "m/s^2"}
 OPTION = {"m": "mass", "D": "drag", "A": "wave-amplitude", "k_F": "k-faraday", "T_F": "t-faraday", "Me": "memory",
@@ -59,12 +42,18 @@ def _fn():
     return paper_code.pathmemory()
 
 
-GL_NODES = MO.GL_NODES          # nodes per panel, read at each call (a check may double it)
+@lru_cache(maxsize=1)
+def _compiled():
+    """The built-in path-memory model, compiled (SI units): the orbits and their stability are those of any memory
+    model (numerics.methods.memory_orbits), at this study's parameters."""
+    from rayleigh_walker.theory.compiled import builtin
+    return builtin("path-memory")
 
 
-def _composite(length, panels: int):
-    """The composite Gauss-Legendre rule on [0, length] with GL_NODES nodes a panel (numerics.methods.memory_orbits)."""
-    return composite_rule(length, panels, GL_NODES)
+@lru_cache(maxsize=64)
+def memory_model(p: "PathMemoryParameters") -> MO.MemoryModel:
+    """The generic memory model at the drop p (sense +1: the model is achiral, the other sense is the mirror)."""
+    return MO.MemoryModel(_compiled(), p.as_dict(), 1)
 
 
 # --- parameters ------------------------------------------------------------------------------------
@@ -177,76 +166,40 @@ class PathMemoryParameters:
                         (float(v) for v in _fn()["reduction"](*self.values()))))
 
 
-# --- memory integrals on an orbit -------------------------------------------------------------------
+# --- orbits: the generic memory search at this drop -----------------------------------------------
 
-def _length_and_panels(Omega, T_M, rate, decay=None, tail=TAIL):
-    """(length, periodic?, panels) of the rule: one period T = 2 pi/Omega, or tail/decay where that is shorter."""
-    Omega = np.atleast_1d(np.asarray(Omega, float))
-    decay = (1.0 / T_M) if decay is None else decay
-    T = 2 * math.pi / Omega
-    cut = tail / decay
-    periodic = T <= cut
-    length = np.where(periodic, T, cut)
-    width = np.minimum(T_M, math.pi / np.maximum(np.asarray(rate, float), 1e-300))
-    panels = int(max(1, np.max(np.ceil(length / width))))
-    return length, periodic, panels
-
-
-def orbit_integrals(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
-    """(F_r [N], I_0 = (1/T_M) integral J_0 e^{-sigma/T_M}) on circles of radius R [m] and frequency Omega
-    [rad/s] (arrays of one shape, broadcast); `tail`: where the lag is cut when the period is longer
-    (relative error e^{-tail})."""
+def residuals(R, Omega, p: PathMemoryParameters, tail: float = MO.TAIL):
+    """(radial, tangential) residuals at circles (R [m], Omega [rad/s]) (arrays, broadcast), normalised as the
+    paper's balances: (m R Omega^2 + F_r - kappa R)/(kappa R) and (R Omega)^2 D T_F/(m g A) - 1 + I_0, with
+    I_0 = (1/T_M) integral J_0 e^{-sigma/T_M}; from the model's balances in acceleration (memory_orbits), whose
+    radial part is (m R Omega^2 + F_r - kappa R)/m and tangential part -(D V - F_t)/m with F_t V = (m g A/T_F)(1 - I_0)."""
     R, Omega = np.broadcast_arrays(np.asarray(R, float), np.asarray(Omega, float))
-    shape = R.shape
-    R, Omega = R.ravel(), Omega.ravel()
-    T_M = p.T_M
-    rate = p.k_F * R * Omega + Omega            # the chord's Bessel argument changes at k_F R Omega at most
-    length, periodic, panels = _length_and_panels(Omega, T_M, rate, tail=tail)
-    sig, wt = _composite(length, panels)
-    e = np.exp(-sig / T_M)
-    fr, j0 = _fn()["orbit"](sig, R[:, None], Omega[:, None], *p.values())
-    factor = np.where(periodic, 1.0 / -np.expm1(-length / T_M), 1.0)
-    Fr = np.sum(wt * e * fr, axis=1) * factor
-    I0 = np.sum(wt * e * j0, axis=1) * factor / T_M
-    return Fr.reshape(shape), I0.reshape(shape)
+    rad, tan = memory_model(p).balances(R, R * Omega, tail)
+    return p.m * rad / (p.kappa * R), -tan * R * Omega * p.T_F / (p.g * p.A)
 
 
-def _residuals_of(R, Omega, Fr, I0, p: PathMemoryParameters):
-    """(radial, tangential) residuals from the memory integrals F_r and I_0 at (R, Omega)."""
-    R, Omega = np.asarray(R, float), np.asarray(Omega, float)
-    radial = (p.m * R * Omega**2 + Fr - p.kappa * R) / (p.kappa * R)
-    tangential = (R * Omega) ** 2 * p.D * p.T_F / (p.m * p.g * p.A) - 1 + I0
-    return radial, tangential
-
-
-def residuals(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
-    """(radial, tangential) residuals at (R, Omega), from one evaluation of the memory integrals."""
-    return _residuals_of(R, Omega, *orbit_integrals(R, Omega, p, tail), p)
-
-
-def tangential_residual(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
+def tangential_residual(R, Omega, p: PathMemoryParameters, tail: float = MO.TAIL):
     """(R Omega)^2 D T_F/(m g A) - 1 + I_0: zero on an orbit (the derived J_0 form, normalised)."""
     return residuals(R, Omega, p, tail)[1]
 
 
-def radial_residual(R, Omega, p: PathMemoryParameters, tail: float = TAIL):
+def radial_residual(R, Omega, p: PathMemoryParameters, tail: float = MO.TAIL):
     """(m R Omega^2 + F_r - kappa R)/(kappa R): zero on an orbit."""
     return residuals(R, Omega, p, tail)[0]
 
 
 def well_stiffness(R, Omega, p: PathMemoryParameters):
     """kappa = m Omega^2 + F_r/R of the circle (R, Omega): the stiffness for which it is an orbit."""
-    Fr, _ = orbit_integrals(R, Omega, p)
-    return p.m * np.asarray(Omega) ** 2 + Fr / np.asarray(R)
+    R, Omega = np.broadcast_arrays(np.asarray(R, float), np.asarray(Omega, float))
+    rad, _ = memory_model(p).balances(R, R * Omega)
+    return p.m * rad / R + p.kappa
 
-
-# --- orbits ------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
 class Orbit:
     """A circular orbit [SI] and its stability: `roots` are the zeros of the characteristic function found in
-    the box (rotation root included, at index `rotation`), `rightmost` the rightmost other one (None if none
-    lies in the box), `unstable_count` the zeros with Re > 0 counted by the argument principle."""
+    the box, rightmost first (rotation root included, at index `rotation`), `rightmost` the rightmost other one
+    (None if none lies in the box), `unstable_count` the zeros with Re > 0 counted by the argument principle."""
 
     radius: float
     orbital_frequency: float
@@ -267,21 +220,9 @@ class Orbit:
         return out
 
 
-SCAN_TAIL = 20.0                # the scan only brackets (e^{-20} = 2e-9); Newton polishes at TAIL
-
-
-def _u_roots(R: float, p: PathMemoryParameters, n: int = 120):
-    """Every orbital frequency Omega of the tangential balance at radius R, to the grid's accuracy: the sign
-    changes on a grid in the dimensionless speed u = k_F R Omega T_M in (0, 1.02 sqrt(2 beta)] (u^2 = beta (1 -
-    I_0) <= 2 beta), each located by one secant step between its grid points. Enough to follow the branches;
-    the orbits themselves are polished by `_newton_orbit`."""
-    kT = p.k_F * R * p.T_M
-    u_max = 1.02 * math.sqrt(2 * max(p.beta, 1e-300))
-    u = np.linspace(u_max / n, u_max, n)
-    f = tangential_residual(np.full(n, R), u / kT, p, SCAN_TAIL)
-    i = np.flatnonzero(np.sign(f[:-1]) * np.sign(f[1:]) < 0)
-    t = f[i] / (f[i] - f[i + 1])
-    return list((u[i] + t * (u[i + 1] - u[i])) / kT)
+def _orbit(o: MO.MemoryOrbit) -> Orbit:
+    return Orbit(o.radius, o.orbital_frequency, o.speed, o.stable, o.roots, o.rotation, o.rightmost,
+                 o.unstable_count, o.box, o.residuals)
 
 
 def max_radius_of(p: PathMemoryParameters, max_radius: float | None = None) -> float:
@@ -289,148 +230,41 @@ def max_radius_of(p: PathMemoryParameters, max_radius: float | None = None) -> f
     return 3 * p.lambda_F if max_radius is None else finite_real("max-radius", max_radius, positive=True, unit="m")
 
 
-def _radius_scan(p: PathMemoryParameters, max_radius: float | None, per_wavelength: int):
-    """(r_max, the radius grid, the tangential-balance roots Omega at each radius) shared by `orbits`, `branches`."""
+def _scan(p: PathMemoryParameters, max_radius: float | None, per_wavelength: int):
+    """(r_max, speed range, radius count) of the search: per_wavelength radii a Faraday wavelength, at least 40."""
     r_max = max_radius_of(p, max_radius)
-    n_R = max(40, int(math.ceil(r_max / p.lambda_F * per_wavelength)))
-    Rs = np.linspace(r_max / n_R, r_max, n_R)
-    return r_max, Rs, [_u_roots(float(R), p) for R in Rs]
+    _, speeds = MO.search_ranges(_compiled(), r_max, p.as_dict())
+    return r_max, speeds, max(40, int(math.ceil(r_max / p.lambda_F * per_wavelength)))
 
 
 def _newton_orbit(R0: float, W0: float, p: PathMemoryParameters, tol: float = 1e-13):
-    """Polish (R, Omega) on both balances by Newton's method with a finite-difference Jacobian."""
-    def F(v):
-        rad, tan = residuals(v[0], v[1], p)
-        return np.array([float(tan), float(rad)])
-    return newton_orbit(F, R0, W0, tol)
+    """(R, Omega, residuals) polished on both balances from (R0, Omega0) (memory_orbits' Newton method)."""
+    R, V, res = memory_model(p).polish(R0, R0 * W0, tol)
+    return R, V / R, res
 
 
 def orbits(p: PathMemoryParameters, max_radius: float | None = None, per_wavelength: int = 30,
            stability: bool = True) -> list[Orbit]:
     """Every circular orbit with radius <= max_radius (default 3 lambda_F), in ascending radius; with
-    `stability`, each with its characteristic roots (see `stability`)."""
-    r_max, Rs, rows = _radius_scan(p, max_radius, per_wavelength)
-    # the radial residual at every scanned root, once per radius
-    ks = [list(radial_residual(np.full(len(W), R), np.array(W), p, SCAN_TAIL)) if W else [] for R, W in zip(Rs, rows)]
-    found = []
-    # join the roots of neighbouring radii into branches (nearest frequency), and look for the radial sign change
-    for i in range(len(Rs) - 1):
-        a, b = rows[i], rows[i + 1]
-        if not a or not b:
-            continue
-        ka, kb = ks[i], ks[i + 1]
-        for ia, Wa in enumerate(a):
-            jb = int(np.argmin([abs(math.log(Wb / Wa)) for Wb in b]))
-            if abs(math.log(b[jb] / Wa)) > 0.5:
-                continue
-            if ka[ia] == 0 or ka[ia] * kb[jb] < 0:
-                t = ka[ia] / (ka[ia] - kb[jb])
-                R0 = Rs[i] + t * (Rs[i + 1] - Rs[i])
-                W0 = math.exp(math.log(Wa) + t * (math.log(b[jb]) - math.log(Wa)))
-                R, W, res = _newton_orbit(R0, W0, p)
-                if 0 < R <= r_max * (1 + 1e-9) and W > 0 and np.all(np.abs(res) < 1e-9):
-                    found.append((R, W, tuple(float(v) for v in res)))
-    found.sort()
-    unique = []
-    for R, W, res in found:
-        if not unique or abs(R - unique[-1][0]) > 1e-7 * R or abs(W - unique[-1][1]) > 1e-7 * W:
-            unique.append((R, W, res))
-    out = [Orbit(R, W, R * W, residuals=res) for R, W, res in unique]
-    if stability:
-        out = [stability_of(o, p) for o in out]
-    return out
+    `stability`, each with its characteristic roots (see `stability_of`). The search is memory_orbits' (the
+    model's speed range, per_wavelength radii a wavelength)."""
+    r_max, speeds, n = _scan(p, max_radius, per_wavelength)
+    mm = memory_model(p)
+    MO.check_memory(mm, r_max, speeds)
+    found = mm.orbits(r_max, speeds, n)
+    return [_orbit(mm.stability(o) if stability else o) for o in found]
 
 
-# --- the characteristic function ------------------------------------------------------------------
-
-class Characteristic:
-    """det C(lambda) of the co-rotating linearisation about the orbit (R, Omega), vectorised over lambda; with
-    `entire`, times (1 - e^{-(lambda + 1/T_M) T})^2 where the periodic reduction is used (then entire)."""
-
-    def __init__(self, R: float, Omega: float, p: PathMemoryParameters, im_max: float, left: float):
-        self.R, self.W, self.p = R, Omega, p
-        T_M = p.T_M
-        decay = 1.0 / T_M + left               # Re(lambda + 1/T_M) >= decay in the region
-        rate = max(p.k_F * R * Omega + Omega, im_max)
-        length, periodic, panels = _length_and_panels(Omega, T_M, rate, decay)
-        self.L, self.periodic = float(length[0]), bool(periodic[0])
-        sig, wt = _composite(length, panels)
-        self.sig, self.wt = sig[0], wt[0]
-        f = _fn()
-        L0, L1 = f["local"](R, Omega, *p.values())
-        self.L0 = np.array(L0, float).reshape(2, 2)
-        self.L1 = np.array(L1, float).reshape(2, 2)
-        B0, Md = f["kernels"](self.sig, R, Omega, *p.values())
-        B0 = np.array([np.broadcast_to(e, self.sig.shape) for e in B0], float)      # (4, n)
-        self.Md = np.array([np.broadcast_to(e, self.sig.shape) for e in Md], float)   # (4, n)
-        e = np.exp(-self.sig / T_M)
-        fac = 1.0 / -math.expm1(-self.L / T_M) if self.periodic else 1.0
-        self.IB = (B0 @ (self.wt * e) * fac).reshape(2, 2)
-        self.M = self.L0 + self.IB
-
-    def _K(self, lam):
-        z = np.asarray(lam, complex)[..., None] + 1.0 / self.p.T_M
-        E = np.exp(-z * self.sig) * self.wt
-        K = E @ self.Md.T                                          # (..., 4)
-        return K.reshape(K.shape[:-1] + (2, 2)), z[..., 0]
-
-    def matrix(self, lam, entire: bool = False):
-        lam = np.asarray(lam, complex)
-        K, z = self._K(lam)
-        f = -np.expm1(-z * self.L) if self.periodic else np.ones_like(z)
-        I = np.eye(2)
-        base = (lam[..., None, None] ** 2 * I - lam[..., None, None] * self.L1 - self.M)
-        if entire:
-            return f[..., None, None] * base - K
-        return base - K / f[..., None, None]
-
-    def __call__(self, lam, entire: bool = True):
-        C = self.matrix(lam, entire)
-        return C[..., 0, 0] * C[..., 1, 1] - C[..., 0, 1] * C[..., 1, 0]
-
-    def bound(self, left: float) -> float:
-        """B such that every zero with Re lambda >= left has |lambda| <= B: lambda^2 I = lambda L_1 + M + K(lambda)
-        forces |lambda|^2 <= ||L_1|| |lambda| + ||M|| + max ||K||, and ||K(lambda)|| <= sum |w e^{-Re z sigma} M_d|
-        times the periodic factor at the region's left edge."""
-        zl = left + 1.0 / self.p.T_M
-        mag = np.sqrt(np.sum(self.Md**2, axis=0)) * self.wt * np.exp(-zl * self.sig)
-        kmax = float(np.sum(mag)) / (-math.expm1(-zl * self.L) if self.periodic else 1.0)
-        a = np.linalg.norm(self.L1, 2)
-        c = np.linalg.norm(self.M, 2) + kmax
-        return 1.05 * (a + math.sqrt(a * a + 4 * c)) / 2
+def Characteristic(R: float, Omega: float, p: PathMemoryParameters, im_max: float, left: float) -> MO.Characteristic:
+    """det C(lambda) of the co-rotating linearisation about the orbit (R, Omega) (memory_orbits.Characteristic)."""
+    return MO.Characteristic(memory_model(p), R, Omega, im_max, left)
 
 
 def stability_of(o: Orbit, p: PathMemoryParameters) -> Orbit:
-    """The zeros of the characteristic function of the orbit right of -(1 - ETA)/T_M: counted, located, polished;
-    stable when every zero except the rotation root has Re < 0."""
-    scale = max(o.orbital_frequency, 1.0 / p.T_M)
-    # a narrow box first: if it holds a zero besides the rotation root, the rightmost zero is in it (it holds every
-    # zero with Re >= its left edge), and its |Im| bound is smaller; else the whole region
-    for frac in STAGES:
-        left = -(1 - ETA) / p.T_M * frac
-        pre = Characteristic(o.radius, o.orbital_frequency, p, 1.0, left)
-        B = pre.bound(left)
-        ch = Characteristic(o.radius, o.orbital_frequency, p, B, left)
-        B = max(B, ch.bound(left))
-        roots = [complex(r.real, 0.0) if abs(r.imag) < 1e-10 * scale else r for r in find_zeros(ch, (left, B, -B, B))]
-        if len(roots) > 1:
-            break
-    rot = int(np.argmin(np.abs(roots))) if len(roots) else None
-    if rot is None or abs(roots[rot]) > 1e-7 * scale:
-        raise RuntimeError(f"the rotation root lambda = 0 was not found at R = {o.radius:.6g} m "
-                           f"(nearest zero {roots[rot] if rot is not None else None})")
-    others = [r for i, r in enumerate(roots) if i != rot]
-    # the rightmost; of a conjugate pair (the system is real), the member with Im >= 0
-    rightmost = max(others, key=lambda r: r.real) if others else None
-    if rightmost is not None and rightmost.imag < 0:
-        rightmost = rightmost.conjugate()
-    unstable = _count(ch, (1e-9 * scale, B, -B, B))
-    stable = all(r.real < 0 for r in others)
-    if stable != (unstable == 0):
-        raise RuntimeError(f"stability at R = {o.radius:.6g} m undecided: {unstable} zeros counted in Re > 0, the "
-                           f"polished ones say {'stable' if stable else 'unstable'}")
-    return replace(o, stable=stable, roots=tuple(roots), rotation=rot, rightmost=rightmost, unstable_count=unstable,
-                   box=(left, B, -B, B))
+    """The zeros of the characteristic function of the orbit right of -(1 - memory_orbits.ETA)/T_M: counted, located, polished;
+    stable when every zero except the neutral ones has Re < 0 (memory_orbits.MemoryModel.stability)."""
+    mo = MO.MemoryOrbit(1, o.radius, o.speed, o.orbital_frequency, residuals=o.residuals)
+    return _orbit(memory_model(p).stability(mo))
 
 
 # --- the integro-differential equation in time ----------------------------------------------------
@@ -582,31 +416,27 @@ def branches(p: PathMemoryParameters, max_radius: float | None = None, per_wavel
     """The solutions (R, Omega) of the tangential balance on the radius grid, joined into branches, each an
     array of rows (R [m], Omega [rad/s], kappa [N/m]): kappa = m Omega^2 + F_r/R is the stiffness for which
     the circle is an orbit. Every orbit of any kappa lies on them."""
-    _, Rs, rows = _radius_scan(p, max_radius, per_wavelength)
+    r_max, speeds, n = _scan(p, max_radius, per_wavelength)
+    Rs, rows = memory_model(p).scan(r_max, speeds, n)
+    # each open branch takes the nearest speed (in log) at the next radius, within a factor e^0.5
     open_, done = [], []
-    for R, Ws in zip(Rs, rows):
-        nxt = []
-        used = set()
+    for R, Vs in zip(Rs, rows):
+        nxt, used = [], set()
         for br in open_:
-            W_last = br[-1][1]
-            cand = [(abs(math.log(W / W_last)), j) for j, W in enumerate(Ws) if j not in used]
+            cand = [(abs(math.log(V / br[-1][1])), j) for j, V in enumerate(Vs) if j not in used]
             if cand and min(cand)[0] < 0.5:
                 j = min(cand)[1]
                 used.add(j)
-                br.append((R, Ws[j]))
+                br.append((R, Vs[j]))
                 nxt.append(br)
             else:
                 done.append(br)
-        for j, W in enumerate(Ws):
-            if j not in used:
-                nxt.append([(R, W)])
+        nxt += [[(R, V)] for j, V in enumerate(Vs) if j not in used]
         open_ = nxt
-    done += open_
     out = []
-    for br in done:
-        a = np.array(br, float)
-        kap = well_stiffness(a[:, 0], a[:, 1], p)
-        out.append(np.column_stack([a, kap]))
+    for br in done + open_:
+        a = np.array([(R, V / R) for R, V in br], float)
+        out.append(np.column_stack([a, well_stiffness(a[:, 0], a[:, 1], p)]))
     return out
 
 
@@ -764,7 +594,8 @@ def quad_balances(R: float, Omega: float, p: PathMemoryParameters, epsrel: float
         lambda s: C * j1(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.sin(Omega * s / 2) * math.exp(-s / T_M))
     I0 = nan if which == "radial" else periodwise(
         lambda s: j0(2 * p.k_F * R * math.sin(Omega * s / 2)) * math.exp(-s / T_M)) / T_M
-    rad, tan = _residuals_of(R, Omega, Fr, I0, p)
+    rad = (p.m * R * Omega**2 + Fr - p.kappa * R) / (p.kappa * R)
+    tan = (R * Omega) ** 2 * p.D * p.T_F / (p.m * p.g * p.A) - 1 + I0
     return float(rad), float(tan)
 
 
