@@ -71,3 +71,40 @@ def test_bad_vary_is_one_line_and_exit_2(vary, what, tmp_path):
 def test_set_of_an_unknown_name_is_refused():
     res = _cli("--model", "rotating-bath", "--vary", "Omega_b=0:1:3", "--set", "nope=1")
     assert res.returncode == 2 and "nope" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+# --- branches by continuation in the radius (the report's two branch figures) --------------------------------
+
+def test_radius_branches_are_orbits_under_quad_and_agree_with_analyze_at_their_value():
+    """Every point of a well's branch is an orbit of the path memory at its kappa: both balances by scipy quad,
+    period by period (independent of the composite rule), and analyze at that kappa lists it with the same kind."""
+    from rayleigh_walker import analyze, models
+    from rayleigh_walker.numerics.methods import memory_orbits as MO
+    from rayleigh_walker.numerics.studies import pathmemory as PM
+    from rayleigh_walker.theory.compiled import builtin
+    cm = builtin("path-memory")
+    vals = cm.values(Me=10.0)
+    p = PM.PathMemoryParameters.default(Me=10.0)
+    r_max = 1.2 * p.lambda_F
+    out = MO.radius_branches(cm, vals, "kappa", (2e-7, 2e-5), max_radius=r_max, points=3, bisections=1)
+    pts = [q for b in out for q in b["points"]]
+    assert pts and all(2e-7 <= q["value"] <= 2e-5 and 0 < q["radius"] <= r_max for q in pts)
+    for q in pts:
+        rad, tan = PM.quad_balances(q["radius"], q["orbital_frequency"], PM.PathMemoryParameters.default(
+            Me=10.0, kappa=q["value"]))
+        assert abs(rad) < 1e-8 and abs(tan) < 1e-8
+    q = pts[len(pts) // 2]
+    res = analyze(models.get("path-memory"), Me=10.0, kappa=q["value"], max_radius=r_max, tones=False, check=False)
+    (o,) = [o for o in res.orbits if o.orbit.sense == 1 and abs(o.orbit.radius / q["radius"] - 1) < 1e-7]
+    right = o.as_json()["rightmost_root"]
+    right = None if right is None else complex(right["re"], right["im"])
+    assert B.kind(o.stability.stable, right, q["orbital_frequency"]) == q["kind"]
+
+
+def test_radius_branches_refuse_a_parameter_of_the_tangential_balance():
+    from rayleigh_walker.numerics.methods import memory_orbits as MO
+    from rayleigh_walker.theory.compiled import builtin
+    from rayleigh_walker.theory.machinery.validation import ParameterError
+    cm = builtin("path-memory")
+    with pytest.raises(ParameterError, match="vary=D: this parameter changes the tangential balance"):
+        MO.radius_branches(cm, cm.values(Me=10.0), "D", (1e-6, 3e-6))

@@ -66,9 +66,10 @@ def _legendre(n: int):
     return (x + 1) / 2, w / 2          # on [0, 1]
 
 
-def composite_rule(length, panels: int, n: int = GL_NODES):
-    """Nodes and weights of the composite Gauss-Legendre rule on [0, length] (length (k,) -> arrays (k, panels n))."""
-    x, w = _legendre(n)
+def composite_rule(length, panels: int, n: int | None = None):
+    """Nodes and weights of the composite Gauss-Legendre rule on [0, length] (length (k,) -> arrays (k, panels n));
+    n nodes a panel, GL_NODES (read at each call) by default."""
+    x, w = _legendre(GL_NODES if n is None else n)
     length = np.asarray(length, float)[:, None]
     t = ((np.arange(panels)[:, None] + x[None, :]).ravel() / panels)[None, :] * length
     return t, np.tile(w, panels)[None, :] / panels * length
@@ -237,18 +238,24 @@ class MemoryModel:
         t = f[i] / (f[i] - f[i + 1])
         return list(speeds[i] + t * (speeds[i + 1] - speeds[i]))
 
-    def _newton(self, R0: float, V0: float, tol: float = 1e-13):
+    def polish(self, R0: float, V0: float, tol: float = 1e-13):
+        """(R, V, scaled residuals (tangential, radial)) polished from (R0, V0) by Newton's method on both balances."""
         def F(v):
             rad, tan = self.scaled(v[0], v[1])
             return np.array([float(tan), float(rad)])
         return newton_orbit(F, R0, V0, tol, maxiter=40, positive=True)
 
-    def orbits(self, r_max: float, speed_range: tuple) -> list[MemoryOrbit]:
-        """Every orbit with radius in (0, r_max] and speed in speed_range, ascending in radius (no stability)."""
-        Rs = np.linspace(r_max / N_RADII, r_max, N_RADII)
+    def scan(self, r_max: float, speed_range: tuple, n_radii: int = N_RADII):
+        """(radii, the tangential balance's speeds at each): the grid of `orbits`, n_radii radii up to r_max and
+        N_SPEEDS speeds in speed_range, each sign change located by one secant step."""
+        Rs = np.linspace(r_max / n_radii, r_max, n_radii)
         lo, hi = speed_range
         speeds = np.linspace(max(lo, hi / N_SPEEDS), hi, N_SPEEDS)
-        rows = [self._speed_roots(float(R), speeds) for R in Rs]
+        return Rs, [self._speed_roots(float(R), speeds) for R in Rs]
+
+    def orbits(self, r_max: float, speed_range: tuple, n_radii: int = N_RADII) -> list[MemoryOrbit]:
+        """Every orbit with radius in (0, r_max] and speed in speed_range, ascending in radius (no stability)."""
+        Rs, rows = self.scan(r_max, speed_range, n_radii)
         rad = [list(self.scaled(np.full(len(V), R), np.array(V), SCAN_TAIL, SCAN_REL)[0]) if V else []
                for R, V in zip(Rs, rows)]
         found = []
@@ -265,7 +272,7 @@ class MemoryModel:
                     t = ka[ia] / (ka[ia] - kb[jb])
                     R0 = Rs[i] + t * (Rs[i + 1] - Rs[i])
                     V0 = Va + t * (b[jb] - Va)
-                    R, V, res = self._newton(R0, V0)
+                    R, V, res = self.polish(R0, V0)
                     if 0 < R <= r_max * (1 + 1e-9) and V > 0 and np.all(np.abs(res) < 1e-9):
                         found.append((R, V, tuple(float(v) for v in res)))
         found.sort()
@@ -350,15 +357,22 @@ class Characteristic:
             wgt = wt * mm.coef * np.exp(-a * sig)
             vals = np.concatenate([B0 @ wgt, B1 @ wgt]) * fac
             scale = np.concatenate([np.abs(B0) @ wgt, np.abs(B1) @ wgt]) * fac + 1e-300
-            self.sig, self.wt, self.Md = sig, wt, Md
+            self.sig, self.wt, self.Md, self._panels = sig, wt, Md, panels
             return vals, scale
         vals, self.panels = _converged(integrate, mm._panels0(np.array([Omega]), length, im_max), keep_coarse=True)
         self.M0 = self.L0 + vals[:4].reshape(2, 2)
         self.M1 = self.L1 + vals[4:].reshape(2, 2)
 
     def _K(self, lam):
+        # e^{-z sigma} on the composite rule, sigma = (p + x_i) h: e^{-z p h} e^{-z x_i h}, P + n exponentials a
+        # point instead of P n (the exponentials are most of the cost of the contour integrals)
         z = np.asarray(lam, complex)[..., None] + self.mm.alpha
-        E = np.exp(-z * self.sig) * self.wt * self.mm.coef
+        P = self._panels
+        n = self.sig.size // P
+        h = self.L / P
+        outer = np.exp(-z * (np.arange(P) * h))
+        inner = np.exp(-z * self.sig[:n])                     # the first panel's nodes: x_i h
+        E = (outer[..., :, None] * inner[..., None, :]).reshape(z.shape[:-1] + (P * n,)) * (self.wt * self.mm.coef)
         K = E @ self.Md.T
         return K.reshape(K.shape[:-1] + (2, 2)), z[..., 0]
 
@@ -409,17 +423,22 @@ def search_ranges(cm, max_radius: float | None = None, values: dict | None = Non
     return r_max, tuple(float(v) for v in search["speed"])
 
 
-def analysis(cm, values: dict, max_radius: float | None = None, stability: bool = True) -> tuple[list, list]:
-    """(orbits of sense +1 then -1, each ascending in radius, with their stability; notes)."""
-    from dataclasses import replace
-    r_max, speeds = search_ranges(cm, max_radius, values)
-    mm = MemoryModel(cm, values, 1)
+def check_memory(mm: MemoryModel, r_max: float, speeds: tuple) -> None:
+    """ParameterError (one line) where the memory time 1/alpha exceeds MAX_MEMORY crossing times r_max/v_max."""
     crossing = r_max / speeds[1]
     if 1.0 / mm.alpha > MAX_MEMORY * crossing:
         raise ParameterError(f"the memory time 1/alpha = {1 / mm.alpha:.4g} is {1 / (mm.alpha * crossing):.4g} times "
                              f"the search's crossing time r_max/v_max = {crossing:.4g}; allowed: at most {MAX_MEMORY:g} "
                              "times (the stability search's cost grows with the memory: zeros crowd towards the "
                              "imaginary axis)")
+
+
+def analysis(cm, values: dict, max_radius: float | None = None, stability: bool = True) -> tuple[list, list]:
+    """(orbits of sense +1 then -1, each ascending in radius, with their stability; notes)."""
+    from dataclasses import replace
+    r_max, speeds = search_ranges(cm, max_radius, values)
+    mm = MemoryModel(cm, values, 1)
+    check_memory(mm, r_max, speeds)
     found = mm.orbits(r_max, speeds)
     out = [mm.stability(o) for o in found] if stability else found
     if cm.chiral:
@@ -440,3 +459,116 @@ def analysis(cm, values: dict, max_radius: float | None = None, stability: bool 
 def exponents(o: MemoryOrbit) -> tuple:
     """Floquet exponents mu = s/Omega + i (Im in (-1, 1]) of the roots s."""
     return tuple(complex(wrap_mu(r / o.orbital_frequency + 1j)) for r in o.roots)
+
+
+# --- branches by continuation in the radius ---------------------------------------------------------------
+
+def join_in_radius(Rs, rows, window: float = 0.5) -> list[list[tuple]]:
+    """The tangential balance's speeds rows[i] at radii Rs[i] joined into branches [(R, V), ...]: each open branch
+    takes the nearest speed (in log V) at the next radius within a factor e^window, or ends; an unmatched speed
+    starts a branch. Hand-written: a nearest-neighbour join of a few roots a radius."""
+    open_, done = [], []
+    for R, Vs in zip(Rs, rows):
+        nxt, used = [], set()
+        for br in open_:
+            cand = [(abs(math.log(V / br[-1][1])), j) for j, V in enumerate(Vs) if j not in used]
+            if cand and min(cand)[0] < window:
+                j = min(cand)[1]
+                used.add(j)
+                br.append((float(R), float(Vs[j])))
+                nxt.append(br)
+            else:
+                done.append(br)
+        nxt += [[(float(R), float(V))] for j, V in enumerate(Vs) if j not in used]
+        open_ = nxt
+    return done + open_
+
+
+def affine_solver(cm, values: dict, vary: str, sense: int):
+    """P(R, V): the value of the parameter `vary` for which the circle (R, V) that solves the tangential balance is
+    an orbit, where `vary` enters the radial balance affinely and the tangential one not at all (a well's
+    stiffness, a bath's rotation: forces along the radius). Both properties are checked at sample circles (the
+    tangential balance unchanged to 1e-12 of its scale, the radial one affine to 1e-9); ParameterError otherwise."""
+    P0 = float(values[vary])
+    d = abs(P0) if P0 != 0 else 1.0
+    mms = [MemoryModel(cm, {**values, vary: P0 + k * d}, sense) for k in (0, 1, 2)]
+    search = cm.search_at(values)
+    r = float(search["radius"][1]) if "radius" in search else 1.0
+    v = float(search["speed"][1])
+    R, V = np.meshgrid(np.linspace(0.1, 1.0, 4) * r, np.linspace(0.1, 1.0, 4) * v)
+    (r0, t0), (r1, t1), (r2, t2) = (mm.balances(R, V) for mm in mms)
+    scale = V**2 / R + np.abs(r0) + np.abs(r1)
+    if np.max(np.abs(t1 - t0) / scale) > 1e-12 or np.max(np.abs(t2 - t0) / scale) > 1e-12:
+        raise ParameterError(f"vary={vary}: this parameter changes the tangential balance; allowed for branches by "
+                             "radius: a parameter of forces along the radius only")
+    if np.max(np.abs(r2 - 2 * r1 + r0) / scale) > 1e-9:
+        raise ParameterError(f"vary={vary}: the radial balance is not affine in it; allowed for branches by radius: "
+                             "a parameter that enters the radial balance linearly")
+
+    def P(Rq, Vq):
+        a, _ = mms[0].balances(Rq, Vq)
+        b, _ = mms[1].balances(Rq, Vq)
+        return P0 - a * d / (b - a)
+    return mms[0], P
+
+
+def _branch_point(cm, values, vary, sense, R, V, P) -> dict:
+    """The orbit (R, V) at vary = P with its stability, as a branch point."""
+    from rayleigh_walker.numerics.methods.branches import kind
+    mm = MemoryModel(cm, {**values, vary: P}, sense)
+    o = mm.stability(MemoryOrbit(sense, R, V, V / R))
+    right = o.rightmost
+    return {"sense": sense, "value": P, "radius": R, "speed": V, "orbital_frequency": V / R, "stable": o.stable,
+            "kind": kind(o.stable, right, max(V / R, mm.alpha)),
+            "rightmost_root": None if right is None else {"re": right.real, "im": right.imag}}
+
+
+def radius_branches(cm, values: dict, vary: str, value_range: tuple, max_radius: float | None = None,
+                    points: int = 10, bisections: int = 4) -> list[dict]:
+    """Branches of orbits against a parameter of radial forces (see `affine_solver`), by continuation in the radius:
+    one tangential scan (`MemoryModel.scan`) gives every circle that can be an orbit, joined into branches
+    (`join_in_radius`), each with the value P(R) that makes it one. Each branch is cut into its runs with P in
+    value_range, each a branch of the output; along each, the stability at `points` radii
+    (at least 3), and each change of kind (stable, unstable, oscillatory) bisected `bisections` times in the
+    radius (points with "sampled": False).
+    [{"sense", "curve": [[R, V, P], ...], "points": [branch point, ...] ascending in R}], model units.
+    Cost: one scan, then about points + 2 x bisections stability searches a branch (each a few tenths of a second
+    to a second for the path memory at Me = 10 to 40)."""
+    from scipy.optimize import newton
+    lo, hi = value_range
+    r_max, speeds = search_ranges(cm, max_radius, values)
+    out = []
+    for sense in ((1, -1) if cm.chiral else (1,)):
+        mm, P = affine_solver(cm, values, vary, sense)
+        Rs, rows = mm.scan(r_max, speeds)
+        for br in join_in_radius(Rs, rows):
+            if len(br) < 2:
+                continue
+            a = np.array(br)
+            # the scan's speeds polished on the tangential balance at each radius (it does not depend on vary)
+            Vp = np.array([newton(lambda x, R=R: float(mm.scaled(R, x)[1]), V, x1=V * (1 + 1e-4), tol=1e-14 * V)
+                           for R, V in a])
+            Ps = np.asarray(P(a[:, 0], Vp), float)
+            full = np.column_stack([a[:, 0], Vp, Ps])
+            # the runs of the branch within value_range, each a branch of its own
+            ok = (Ps >= lo) & (Ps <= hi)
+            edges = np.flatnonzero(np.diff(np.concatenate([[0], ok.astype(int), [0]])))
+            for i0, i1 in zip(edges[::2], edges[1::2]):
+                if i1 - i0 < 2:
+                    continue
+                curve = full[i0:i1]
+                n = max(3, min(points, i1 - i0))
+                idx = np.unique(np.linspace(0, i1 - i0 - 1, n).round().astype(int))
+                base = [dict(_branch_point(cm, values, vary, sense, *curve[i]), sampled=True) for i in idx]
+                pts = list(base)
+                for p, q in zip(base, base[1:]):
+                    for _ in range(bisections if p["kind"] != q["kind"] else 0):
+                        R = (p["radius"] + q["radius"]) / 2
+                        V0 = (p["speed"] + q["speed"]) / 2
+                        V = newton(lambda x: float(mm.scaled(R, x)[1]), V0, x1=V0 * (1 + 1e-4), tol=1e-14 * V0)
+                        mid = dict(_branch_point(cm, values, vary, sense, R, V, float(P(R, V))), sampled=False)
+                        pts.append(mid)
+                        p, q = (mid, q) if mid["kind"] == p["kind"] else (p, mid)
+                pts.sort(key=lambda x: x["radius"])
+                out.append({"sense": sense, "curve": curve.tolist(), "points": pts})
+    return out
