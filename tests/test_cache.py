@@ -156,3 +156,39 @@ def test_concurrent_writers_leave_whole_entries(cache):
     files = list(cache.rglob("*.json"))
     assert files and all(codegen._read(f) is not None for f in files)
     assert not list(cache.rglob(".tmp-*"))
+
+
+# --- cached results (the report's branch figures) -------------------------------------------------------------
+
+def test_a_cached_result_is_reused_and_computed_anew_when_its_code_or_inputs_change(cache, tmp_path):
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "a.py").write_text("x = 1\n")
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"value": 1.5 * len(calls)}
+    first, hit = codegen.cached_result("test/result", {"n": 3}, compute, sources=(src,))
+    assert (first, hit, len(calls)) == ({"value": 1.5}, False, 1)
+    again, hit = codegen.cached_result("test/result", {"n": 3}, compute, sources=(src,))
+    assert (again, hit, len(calls)) == ({"value": 1.5}, True, 1)
+    codegen.cached_result("test/result", {"n": 4}, compute, sources=(src,))
+    assert len(calls) == 2                                   # other inputs
+    (src / "a.py").write_text("x = 2\n")
+    _, hit = codegen.cached_result("test/result", {"n": 3}, compute, sources=(src,))
+    assert not hit and len(calls) == 3                       # changed code
+    # a damaged entry is computed again, never trusted
+    for p in (cache / "results").glob("*.json"):
+        p.write_text(p.read_text().replace("4.5", "9.5"))
+    value, hit = codegen.cached_result("test/result", {"n": 3}, compute, sources=(src,))
+    assert not hit and value == {"value": 6.0}
+
+
+def test_a_cached_result_is_not_stored_with_the_cache_off(cache, tmp_path, monkeypatch):
+    monkeypatch.setattr(codegen, "_ENABLED", [False])
+    calls = []
+    for _ in range(2):
+        _, hit = codegen.cached_result("test/off", {}, lambda: calls.append(1) or 1.0, sources=())
+        assert not hit
+    assert len(calls) == 2 and not (cache / "results").exists()

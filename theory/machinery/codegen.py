@@ -243,3 +243,34 @@ def _build_and_store(name: str, build):
 def clear_memory() -> None:
     """Forget what this process has loaded (tests use it)."""
     _MEMORY.clear()
+
+
+# --- cached results of computations -----------------------------------------------------------------
+
+def _sources_digest(folders) -> str:
+    h = hashlib.sha256()
+    for folder in folders:
+        folder = Path(folder)
+        for p in sorted(folder.rglob("*.py")):
+            h.update(p.relative_to(folder).as_posix().encode())
+            h.update(p.read_bytes())
+    return h.hexdigest()
+
+
+def cached_result(name: str, inputs: dict, compute: Callable, sources=()):
+    """compute() -> JSON-able data, cached on disk like the generated code: the entry's key is a SHA-256 of the
+    name, the inputs (JSON-able), the toolkit version (theory/ and the libraries) and the source of every .py file
+    under the folders `sources` (the code that computes it), so that any change to any of them computes anew.
+    Written atomically with a digest; an entry that fails it is computed again, never trusted. Off with the
+    cache (`enabled()`). Returns (data, hit)."""
+    if not enabled():
+        return compute(), False
+    body = json.dumps({"name": name, "inputs": inputs, "version": toolkit_version(),
+                       "sources": _sources_digest(sources)}, sort_keys=True)
+    path = _folder() / "results" / (hashlib.sha256(body.encode()).hexdigest() + ".json")
+    entry = _read(path)
+    if entry is not None and entry.get("name") == name:
+        return entry["data"], True
+    data = compute()
+    _write_atomic(path, {"name": name, "data": data})
+    return data, False
