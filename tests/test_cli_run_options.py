@@ -52,6 +52,7 @@ def test_every_command_documents_the_run_options():
 def test_reproduce_shows_its_stages_with_progress(tmp_path, monkeypatch, capsys):
     everything = ledger.load()
     monkeypatch.setattr(ledger, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
+    monkeypatch.setattr(ledger, "load_beyond", lambda: {})
     monkeypatch.setattr(report, "FIGURES", {})
     monkeypatch.setattr(report, "MEMORY_JOBS", [])
     monkeypatch.setattr(report, "all_equations", lambda: [])

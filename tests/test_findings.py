@@ -3,7 +3,7 @@
 A number of the findings is a decimal (3.8292, 0.74) or in scientific notation (2.3e-3, 5e-4); whole
 numbers (section and equation numbers, "r = 12") are not checked. KEYS names, in order, the report.json
 value behind each number of the findings ("claim:number-name", "claim:paper_value", "claim:check:0", "claim:check_tolerance:0",
-"claim:part:0.tolerance"); a printed number x matches its value v when |v| lies within half a unit of x's
+"claim:part:0.tolerance", "beyond:finding:number-name"); a printed number x matches its value v when |v| lies within half a unit of x's
 last digit. A changed result, or a number edited in the README, fails the test.
 """
 import re
@@ -38,6 +38,10 @@ KEYS = [
     "low-memory-regime:Me_radius_5pct", "low-memory-regime:radius_deviation_M7", "low-memory-regime:rate_deviation_M7",
     "low-memory-regime:S_M_over_R_M7", "short-memory-linear-stability:damping_ratio_M7",
     "short-memory-linear-stability:unstable_fraction_Me40",
+    "beyond:rotating-bath-low-memory-radius:Omega_b", "beyond:rotating-bath-low-memory-radius:ratio_free_Me4", "beyond:rotating-bath-low-memory-radius:ratio_free_Me10",
+    "beyond:rotating-bath-low-memory-radius:ratio_free_Me20", "beyond:rotating-bath-low-memory-radius:low_memory_Me4",
+    "beyond:rotating-bath-low-memory-radius:low_memory_Me10", "beyond:rotating-bath-low-memory-radius:literature_low",
+    "beyond:rotating-bath-low-memory-radius:literature_high",
 ]
 
 
@@ -53,6 +57,10 @@ def quoted_numbers(section: str) -> list[str]:
 
 def lookup(report: dict, key: str) -> float:
     cid, _, name = key.partition(":")
+    if cid == "beyond":                                   # "beyond:<id>:<number>": a finding beyond the paper
+        bid, _, name = name.partition(":")
+        (b,) = [b for b in report["beyond_the_paper"] if b["id"] == bid]
+        return b["numbers"][name]
     (c,) = [c for c in report["claims"] if c["id"] == cid]
     if name in ("paper_value", "toolkit_value"):
         return c[name]

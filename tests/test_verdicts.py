@@ -174,6 +174,7 @@ def test_forced_check_failure_gives_check_failed_and_exit_1(tmp_path, monkeypatc
     from rayleigh_walker.derivations.report import write as report
     everything = ledger.load()
     monkeypatch.setattr(ledger, "load", lambda: {"gamma-m-conversion": everything["gamma-m-conversion"]})
+    monkeypatch.setattr(ledger, "load_beyond", lambda: {})
     monkeypatch.setattr(ledger_foundation, "reduction_error", lambda: math.inf)
     monkeypatch.setattr(report, "FIGURES", {})
     monkeypatch.setattr(report, "MEMORY_JOBS", [])

@@ -20,3 +20,10 @@ def load() -> dict:
     from rayleigh_walker.derivations.ledger import pathmemory  # noqa: F401
     from rayleigh_walker.derivations.ledger.claims import CLAIMS
     return CLAIMS
+
+
+def load_beyond() -> dict:
+    """Every finding beyond the seed paper, {id: () -> [finding]}: results on questions the paper does not address
+    (report.json's "beyond_the_paper", findings.md's last section); no verdicts."""
+    from rayleigh_walker.derivations.ledger import pathmemory
+    return {"rotating-bath-low-memory-radius": pathmemory.beyond}

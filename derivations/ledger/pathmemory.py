@@ -15,7 +15,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from rayleigh_walker.numerics.methods import parallel
+from rayleigh_walker.numerics.methods import memory_orbits as MO, parallel
 from rayleigh_walker.numerics.studies import pathmemory as PM
 from rayleigh_walker.theory.paper import printed as paper
 
@@ -25,8 +25,16 @@ from rayleigh_walker.derivations.ledger.verdicts import Check, against, exact
 A = paper.PREFACTOR_A
 M_EXP = float(paper.MEMORY.value)                      # the experiments' memory, M = 7
 PATH_MEMORIES = (0.25, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 15.0, 20.0)
-MAP_MEMORIES = (10.0, 20.0, 40.0)                       # the orbit map of the stated drop (high memory)
-MAP_POINTS = 6                                          # stability points along each branch
+MAP_MEMORIES = (10.0, 20.0, 40.0)                       # the branches of the stated drop (high memory)
+BRANCH_POINTS, BRANCH_BISECTIONS = 8, 3                 # stability samples a branch; bisections of a change of kind
+#: the two branch figures: (built-in model, varied parameter, its range as a function of the drop's free speed u_0,
+#: Faraday wavelength lambda_F and mass m): the well's stiffness for Lambda = u_0/(lambda_F omega) in [0.25, 3]
+#: (Perrard et al. 2014, Labousse et al. 2016) and the bath's rotation for 2 Omega_b lambda_F/u_0 in [0.25, 2.5]
+#: (Oza et al. 2014)
+BRANCH_FIGURES = {
+    "well": ("path-memory", "kappa", lambda u0, lam, m: (m * (u0 / (lam * 3.0)) ** 2, m * (u0 / (lam * 0.25)) ** 2)),
+    "bath": ("path-memory-rotating", "Omega_b", lambda u0, lam, m: (0.25 * u0 / (2 * lam), 2.5 * u0 / (2 * lam))),
+}
 TRANSIENT_MEMORY = 20.0                                 # the unstable orbit of the stated drop whose growth is shown
 #: the issue's bands for "the Rayleigh reduction describes the path memory"
 BANDS = (0.01, 0.05)
@@ -35,7 +43,7 @@ BANDS = (0.01, 0.05)
 def _compute(_=None) -> dict:
     """Every path-memory run of the ledger and the figures (a module-level function: it runs in a second process)."""
     path = PM.calibrated_path(PATH_MEMORIES, check=True)
-    mp = PM.orbit_map(MAP_MEMORIES, points=MAP_POINTS)
+    mp = branch_runs()
     p = PM.PathMemoryParameters.default(Me=TRANSIENT_MEMORY)
     orbs = PM.orbits(p)
     o = max((q for q in orbs if not q.stable), key=lambda q: q.rightmost.real, default=None)
@@ -45,7 +53,85 @@ def _compute(_=None) -> dict:
         t_end = min(8 * T, math.log(1e3) / max(o.rightmost.real, 1e-3 / T))
         traj = PM.integrate(p, PM.on_orbit(o, 1e-6), t_end, step=PM.default_step(p, T))
         tr = {"orbit": o, "t": traj.t, "r": traj.r, "measured": PM.measured_rate(traj, o), "step": traj.step}
-    return {"path": path, "map": mp, "transient": tr}
+    return {"path": path, "map": mp, "transient": tr, "bath": bath_low_memory()}
+
+
+def _drop(vals: dict) -> "PM.PathMemoryParameters":
+    """The drop of a path-memory model's values (its free speed, lambda_F, reduction; the well's kappa > 0 of the
+    stated drop where the model has none: none of those depends on it)."""
+    return PM.PathMemoryParameters.default(**{k: vals[k] for k in PM.NAMES if k != "kappa"})
+
+
+def _branch_task(item) -> list:
+    """One memory of one branch figure: numerics.methods.memory_orbits.radius_branches in the model's units (SI)."""
+    from rayleigh_walker.theory.compiled import builtin
+    figure, Me = item
+    model, vary, span = BRANCH_FIGURES[figure]
+    cm = builtin(model)
+    vals = cm.values(Me=Me)
+    p = _drop(vals)
+    return MO.radius_branches(cm, vals, vary, span(p.free_speed, p.lambda_F, p.m), points=BRANCH_POINTS,
+                              bisections=BRANCH_BISECTIONS)
+
+
+def branch_runs() -> dict:
+    """{figure: {Me: branches}} for BRANCH_FIGURES at MAP_MEMORIES, from the results cache where the same code has
+    computed them before (theory.machinery.codegen.cached_result: keyed by the sources of theory/, numerics/ and
+    this module, and the settings), else computed now, serially (about 2 minutes on one core)."""
+    from pathlib import Path
+    from rayleigh_walker.theory.machinery import codegen
+    items = [(f, Me) for f in BRANCH_FIGURES for Me in MAP_MEMORIES]
+    inputs = {"figures": {f: list(v[:2]) for f, v in BRANCH_FIGURES.items()}, "memories": list(MAP_MEMORIES),
+              "points": BRANCH_POINTS, "bisections": BRANCH_BISECTIONS}
+    here = Path(__file__).resolve()
+    numerics = Path(MO.__file__).resolve().parent.parent
+    data, hit = codegen.cached_result("path-memory-branch-figures", inputs,
+                                      lambda: parallel.map_tasks(_branch_task, items, None),
+                                      sources=(numerics, here.parent))
+    out = {f: {} for f in BRANCH_FIGURES}
+    for (f, Me), brs in zip(items, data):
+        out[f][Me] = brs
+    return {"branches": out, "cached": hit}
+
+
+#: the low-memory limit on a rotating bath (issue: orbital radius over u_0/(2 Omega_b), against the literature's
+#: 1.2-1.3): the stated drop without a well at Omega_b = 0.8 rad/s, the clockwise orbit continued in Me
+BATH_OMEGA = 0.8
+BATH_MEMORIES = (4.0, 5.0, 7.0, 10.0, 20.0)
+#: the low-memory ratio r 2 Omega/u_0 the literature quotes: Fort et al. 2010's fit, and the boost factor of Bush, Oza
+#: & Molacek (JFM 755 R7, 2014)
+LITERATURE_BOOST = (1.2, 1.3)
+
+
+def bath_low_memory() -> list[dict]:
+    """The orbit of sense -1 (against the bath) of the stated drop on the rotating bath at Omega_b = BATH_OMEGA for
+    each of BATH_MEMORIES (ascending): found at the lowest memory (the orbit with the smallest radius; at Me = 4
+    it is the only one), then continued by Newton's method from the previous memory's orbit. Each with the
+    exact ratios r 2 Omega_b/u_0 (u_0 the free speed) and r 2 Omega_b/V (V the orbit's speed), and the low-memory
+    ratio 1 + m_a/m that theory.paper.pathmemory.rotating_low_memory derives (m_a of the reduction's generated
+    code, PathMemoryParameters.reduction)."""
+    from rayleigh_walker.theory.compiled import builtin
+    cm = builtin("path-memory-rotating")
+    out, prev = [], None
+    for Me in sorted(BATH_MEMORIES):
+        vals = cm.values(Me=Me, Omega_b=BATH_OMEGA)
+        mm = MO.MemoryModel(cm, vals, -1)
+        if prev is None:
+            found = mm.orbits(*MO.search_ranges(cm, None, vals))
+            if not found:
+                raise RuntimeError(f"no clockwise orbit on the rotating bath at Me = {Me:g}")
+            R, V = found[0].radius, found[0].speed
+        else:
+            R, V, res = mm.polish(*prev)
+            if not (abs(res[0]) < 1e-9 and abs(res[1]) < 1e-9):
+                raise RuntimeError(f"Me = {Me:g}: the continued orbit on the rotating bath did not converge ({res})")
+        prev = (R, V)
+        p = _drop(vals)
+        boost = 1 + p.reduction()["m_a"] / p.m
+        out.append({"Me": Me, "radius": R, "speed": V, "free_speed": p.free_speed,
+                    "ratio_free": R * 2 * BATH_OMEGA / p.free_speed, "ratio_orbit": R * 2 * BATH_OMEGA / V,
+                    "low_memory": boost})
+    return out
 
 
 _AHEAD = parallel.Ahead()
@@ -244,19 +330,20 @@ def _short_memory_stability():
     sm = tpm.short_memory()
     rows = []
     unstable_frac = {}
-    for Me, brs in r["map"].items():
-        st = np.concatenate([b["stability"] for b in brs]) if brs else np.zeros((0, 5))
-        n = len(st)
-        k = int(np.sum(st[:, 3] == 0)) if n else 0
+    for Me, brs in r["map"]["branches"]["well"].items():
+        st = [q["stable"] for b in brs for q in b["points"] if q["sampled"]]
+        n, k = len(st), sum(not v for v in st)
         unstable_frac[Me] = k / n if n else float("nan")
         rows.append(f"Me = {Me:g}: {k} of {n} sampled orbits unstable")
+    rows[-1] += (f" (the well's branches, {BRANCH_POINTS} orbits sampled along each for Lambda = u_0/(lambda_F omega) "
+                 "in [0.25, 3])")
     parts = (exact("at short memory every root but the rotation root has Re < 0 (strict linear stability)", stable_all,
                    f"on the calibrated path, Me = {path[0].Me:g} to {path[-1].Me:g}: "
                    + ("all stable" if stable_all else "unstable at " + ", ".join(f"{q.Me:g}" for q in path
                                                                                    if not q.stable)))),
     from rayleigh_walker.theory.steps import corotating
     kept = corotating.rotation_is_null(tpm.model(), 1)
-    first, full = (1 - PM.ETA) * PM.STAGES[0], 1 - PM.ETA
+    first, full = (1 - MO.ETA) * MO.STAGES[0], 1 - MO.ETA
     detail = (f"the rotation root lambda = 0 is kept exactly by any rotation-invariant force (the identity (B_0 + M_d)"
               f"(0, R) = J b holds under the memory integral, point by point: {kept})"
               + (", so no term of higher symmetry removes it" if kept else "")
@@ -287,3 +374,35 @@ def _short_memory_stability():
                            f"faster than the Rayleigh reduction; at high memory, for the stated drop, "
                            + ", ".join(f"{100 * f:.0f}% (Me = {Me:g})" for Me, f in unstable_frac.items() if f == f)
                            + " of the sampled orbits are unstable.")
+
+
+def beyond() -> list[dict]:
+    """Findings beyond the seed paper (report.json's "beyond_the_paper"; not claims, no verdict): the low-memory
+    limit on a rotating bath against the exact orbits (bath_low_memory)."""
+    rows = runs()["bath"]
+    numbers = {"Omega_b": BATH_OMEGA, "literature_low": LITERATURE_BOOST[0], "literature_high": LITERATURE_BOOST[1]}
+    for q in rows:
+        k = f"Me{q['Me']:g}"
+        numbers |= {f"ratio_free_{k}": q["ratio_free"], f"ratio_orbit_{k}": q["ratio_orbit"],
+                    f"low_memory_{k}": q["low_memory"]}
+    lo, hi = rows[0], rows[-1]
+    falls = all(a["ratio_free"] > b["ratio_free"] for a, b in zip(rows, rows[1:]))
+    grows = all(a["low_memory"] < b["low_memory"] for a, b in zip(rows, rows[1:]))
+    summary = (f"On a bath rotating at Omega_b = {BATH_OMEGA:g} rad/s (the stated drop, no well), the clockwise orbit's "
+               "radius over the inertial radius u_0/(2 Omega_b) is "
+               + ", ".join(f"{q['ratio_free']:.3f} (Me = {q['Me']:g})" for q in rows)
+               + (": it falls as the memory grows" if falls else "")
+               + ". The low-memory reduction (mass m + m_a) gives r 2 Omega_b/V = 1 + m_a/m = "
+               + ", ".join(f"{q['low_memory']:.3g}" for q in rows)
+               + (", growing with the memory," if grows else ",")
+               + f" against the exact {lo['ratio_orbit']:.3f} to {hi['ratio_orbit']:.3f} over the orbit's own speed V"
+               + (": the added mass of the expansion does not describe these orbits (off by more than 5% at every Me)"
+                  if all(abs(q["low_memory"] / q["ratio_orbit"] - 1) > 0.05 for q in rows) else "")
+               + ". The literature's low-memory ratio "
+               f"of about {LITERATURE_BOOST[0]:g}-{LITERATURE_BOOST[1]:g} (Fort et al. 2010; Bush, Oza & Molacek 2014) "
+               + ("lies below every exact ratio computed here."
+                  if min(q["ratio_free"] for q in rows) > LITERATURE_BOOST[1] else
+                  "overlaps the range computed here."))
+    return [{"id": "rotating-bath-low-memory-radius", "source": "Fort et al., PNAS 2010; Bush, Oza & Molacek, JFM 755 "
+             "R7 (2014); derived: path-memory-rotating-low-memory", "summary": summary, "numbers": numbers,
+             "rows": rows}]

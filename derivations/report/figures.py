@@ -347,34 +347,67 @@ def fig_pm_prefactor(folder, **_):
             "path memory, the paper's drop calibrated to V_0 = 10 mm/s, T_V = 0.14 s; Gamma = 25.5")
 
 
-@figure("pathmemory_orbits.png")
-def fig_pm_orbits(folder, **_):
-    """Orbit radius R/lambda_F against Lambda = V_free/(lambda_F omega) at several Me (the stated drop): the
-    branches of circular orbits, with the stability found at sampled points (filled: stable, open: unstable)."""
+KIND_STYLE = {"stable": dict(ls="-", lw=1.7), "unstable": dict(ls="--", lw=1.0), "oscillatory": dict(ls=":", lw=1.7)}
+
+
+def _branch_figure(folder, figure: str, name: str, x_of, xlabel: str, title: str):
+    """Radius R/lambda_F against the figure's x along each branch (derivations.ledger.pathmemory.branch_runs):
+    stable solid, unstable through a real root dashed, oscillatory unstable (wobbling) dotted; a change of kind is
+    drawn at the middle of its last bisection bracket; one colour a memory (where both senses have branches, sense -1
+    full and sense +1 faded; an achiral model's are mirror images, computed and drawn once)."""
     from rayleigh_walker.numerics.studies import pathmemory as PMN
 
     from rayleigh_walker.derivations.ledger import pathmemory as L
-    r = L.runs()
+    runs = L.runs()["map"]["branches"][figure]
+    span = L.BRANCH_FIGURES[figure][2]
     fig, ax = plt.subplots(figsize=(6.8, 5.0))
-    for (Me, brs), colour in zip(r["map"].items(), ("C0", "C1", "C2", "C3")):
+    x_lo, x_hi = np.inf, -np.inf
+    for (Me, brs), colour in zip(runs.items(), ("C0", "C1", "C2", "C3")):
         p = PMN.PathMemoryParameters.default(Me=Me)
-        lam = lambda kap: p.free_speed / (p.lambda_F * np.sqrt(np.asarray(kap) / p.m))
-        for i, b in enumerate(brs):
-            br = b["branch"]
-            ok = br[:, 2] > 0
-            ax.plot(lam(br[ok, 2]), br[ok, 0] / p.lambda_F, "-", color=colour, lw=0.9,
-                    label=f"Me = {Me:g}" if i == 0 else None)
-            st = b["stability"]
-            if len(st):
-                good = st[:, 2] > 0
-                s_ = good & (st[:, 3] == 1)
-                u_ = good & (st[:, 3] == 0)
-                ax.plot(lam(st[s_, 2]), st[s_, 0] / p.lambda_F, "o", color=colour, ms=4)
-                ax.plot(lam(st[u_, 2]), st[u_, 0] / p.lambda_F, "o", color=colour, mfc="none", ms=4)
-    ax.set_xlim(0, 3)
+        lam = p.lambda_F
+        xs = x_of(np.array(span(p.free_speed, lam, p.m)), p)
+        x_lo, x_hi = min(x_lo, *xs), max(x_hi, *xs)
+        both = len({b["sense"] for b in brs}) > 1
+        for b in brs:
+            curve = np.array(b["curve"], float)
+            pts = b["points"]
+            alpha = 0.45 if both and b["sense"] == 1 else 1.0
+            for q0, q1 in zip(pts, pts[1:]):
+                cut = (q0["radius"] + q1["radius"]) / 2
+                pieces = ((q0, q0["radius"], cut), (q1, cut, q1["radius"])) if q0["kind"] != q1["kind"] else \
+                    ((q0, q0["radius"], q1["radius"]),)
+                for q, r0, r1 in pieces:
+                    inner = curve[(curve[:, 0] > r0) & (curve[:, 0] < r1)]
+                    R = np.concatenate([[r0], inner[:, 0], [r1]])
+                    P = np.interp(R, curve[:, 0], curve[:, 2])
+                    ax.plot(x_of(P, p), R / lam, color=colour, alpha=alpha, **KIND_STYLE[q["kind"]])
+        ax.plot([], [], color=colour, lw=2, label=f"Me = {Me:g}")
+    for k, text in (("stable", "stable"), ("unstable", "unstable (real root)"),
+                    ("oscillatory", "unstable, oscillatory (wobbling)")):
+        ax.plot([], [], color="k", label=text, **KIND_STYLE[k])
     ax.set_ylim(0, 3)
-    _finish(fig, ax, folder, "pathmemory_orbits.png", "Lambda = V_free / (lambda_F omega),  omega = sqrt(kappa/m)",
-            "R / lambda_F", "path memory, stated drop (models/builtin/path_memory.py): filled stable, open unstable")
+    ax.set_xlim(x_lo, x_hi)
+    _finish(fig, ax, folder, name, xlabel, "R / lambda_F", title)
+
+
+@figure("pathmemory_branches_well.png")
+def fig_pm_branches_well(folder, **_):
+    """The stated drop in a harmonic well: orbit radius against Lambda = u_0/(lambda_F omega), omega^2 = kappa/m,
+    at three memories, with each branch's stability, in the style of Labousse et al. 2016."""
+    _branch_figure(folder, "well", "pathmemory_branches_well.png",
+                   lambda kap, p: p.free_speed / (p.lambda_F * np.sqrt(np.maximum(kap, 1e-300) / p.m)),
+                   "Lambda = u_0 / (lambda_F omega),  omega = sqrt(kappa/m)",
+                   "path memory in a well (models/builtin/path_memory.py): branches of circular orbits")
+
+
+@figure("pathmemory_branches_bath.png")
+def fig_pm_branches_bath(folder, **_):
+    """The stated drop on a rotating bath (no well): orbit radius against 2 Omega_b lambda_F/u_0 at three memories,
+    with each branch's stability, in the style of Oza et al. 2014. Sense -1 (against the bath's rotation) full."""
+    _branch_figure(folder, "bath", "pathmemory_branches_bath.png",
+                   lambda Wb, p: 2 * Wb * p.lambda_F / p.free_speed,
+                   "2 Omega_b lambda_F / u_0",
+                   "path memory on a rotating bath (models/builtin/path_memory_rotating.py): sense -1 full, +1 faded")
 
 
 @figure("pathmemory_transient.png")

@@ -65,9 +65,11 @@ def markdown(rows: list[dict]) -> str:
             "Figures: " + ", ".join(f"[{n}](figures/{n})" for n in FIGURES), "",
             "Run ahead on a second core while the claims above were evaluated (numerics.methods.parallel.ahead): the "
             "one-bounce memory sweeps and transients (onebounce_memory.json and its figure), and the path-memory "
-            "runs (the calibrated path over Me, the orbit map of the stated drop at Me = "
-            + ", ".join(f"{m:g}" for m in ledger_pathmemory.MAP_MEMORIES) + ", its unstable transient). "
-            "Cached on disk: only the generated code (theory/codegen.py), never a result.", "",
+            "runs (the calibrated path over Me, the branches of the stated drop in a well and on a rotating bath at "
+            "Me = " + ", ".join(f"{m:g}" for m in ledger_pathmemory.MAP_MEMORIES) + ", its unstable transient, the "
+            "rotating bath at low memory). Cached on disk: the generated code, and the branches of the two branch "
+            "figures (theory.machinery.codegen.cached_result: keyed by the sources of theory/, numerics/ and the "
+            "ledger and by their settings, so that any change to that code computes them anew).", "",
             "Equations: [equations.tex](equations.tex)" + (" ([pdf](equations.pdf))" if pdflatex_available() else ""), ""]
     return "\n".join(out)
 
@@ -85,6 +87,11 @@ def findings(report: dict) -> str:
         if failed:
             line += " Failed check: " + "; ".join(failed) + "."
         out.append(line)
+    extra = report.get("beyond_the_paper", [])
+    if extra:
+        out += ["", "## Beyond the paper", "",
+                "Results of the toolkit on questions the seed paper does not address; findings, not verdicts on it.", ""]
+        out += [f"- **{b['id']}** ({b['source']}): {b['summary']}" for b in extra]
     return "\n".join(out) + "\n"
 
 
@@ -118,7 +125,8 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
     os.makedirs(parent, exist_ok=True)
     claims = list(ledger.load().values())
     pdf = with_pdf and pdflatex_available()
-    names = ([f"claim {c.id}" for c in claims] + ["equations.tex"] + (["equations.pdf"] if pdf else [])
+    beyond = list(ledger.load_beyond())
+    names = ([f"claim {c.id}" for c in claims] + [f"beyond {b}" for b in beyond] + ["equations.tex"] + (["equations.pdf"] if pdf else [])
              + [f"figure {n}" for n in FIGURES] + ["onebounce_memory.json"])
     tmp = tempfile.mkdtemp(prefix=".rw-report-", dir=parent)
     from rayleigh_walker.numerics.studies import memory
@@ -130,7 +138,11 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
             for c in claims:
                 say(f"claim {c.id}")
                 rows.append(ledger_claims.evaluate(c))
-            report = {"policy": verdicts.POLICY, "claims": rows}
+            extra = []
+            for name, fn in ledger.load_beyond().items():
+                say(f"beyond {name}")
+                extra += fn()
+            report = {"policy": verdicts.POLICY, "claims": rows, "beyond_the_paper": extra}
             with open(os.path.join(tmp, "report.json"), "w") as f:
                 json.dump(report, f, indent=2)
             with open(os.path.join(tmp, "report.md"), "w") as f:
