@@ -438,7 +438,8 @@ def analysis(cm, values: dict, max_radius: float | None = None, stability: bool 
     from dataclasses import replace
     r_max, speeds = search_ranges(cm, max_radius, values)
     mm = MemoryModel(cm, values, 1)
-    check_memory(mm, r_max, speeds)
+    if stability:
+        check_memory(mm, r_max, speeds)
     found = mm.orbits(r_max, speeds)
     out = [mm.stability(o) for o in found] if stability else found
     if cm.chiral:

@@ -250,7 +250,8 @@ def orbits(p: PathMemoryParameters, max_radius: float | None = None, per_wavelen
     model's speed range, per_wavelength radii a wavelength)."""
     r_max, speeds, n = _scan(p, max_radius, per_wavelength)
     mm = memory_model(p)
-    MO.check_memory(mm, r_max, speeds)
+    if stability:
+        MO.check_memory(mm, r_max, speeds)
     found = mm.orbits(r_max, speeds, n)
     return [_orbit(mm.stability(o) if stability else o) for o in found]
 
@@ -302,9 +303,11 @@ def integrate(p: PathMemoryParameters, history, t_max: float, step: float | None
     part is at most e^{-tail} T_M max|b| (max|J_1| = 0.582), returned as `tail_bound`. The history quadrature is
     of order 4 (see Trajectory), so the scheme is of order 4 in h. `every`: keep every n-th step.
 
-    Why hand-written: scipy's solve_ivp integrates ODEs; here the right-hand side needs the whole past path
-    (a distributed delay with a nonlinear kernel, not reducible to auxiliary ODEs), and scipy has no solver
-    for integro-differential equations."""
+    Why hand-written: scipy's solve_ivp integrates ODEs; here the right-hand side needs the whole past path (a
+    distributed delay with a nonlinear kernel), and scipy has no solver for integro-differential equations. For
+    this kernel the memory integral does reduce to linear ODEs of plane-wave amplitudes (theory.steps.modes,
+    numerics.methods.modes: adaptive DOP853, a cost independent of the memory); this integrator needs no such
+    reduction and stays as the independent reference."""
     h = default_step(p) if step is None else finite_real("step", step, positive=True, unit="s")
     t_max = finite_real("t_max", t_max, positive=True, unit="s")
     T_M = p.T_M
