@@ -316,6 +316,25 @@ class CompiledModel:
     def delay(self):
         return self._fn(1, "delay")
 
+    def wave_modes(self) -> dict:
+        """The mode form of a path-memory integrand (theory.steps.modes.modes_recipe): {'applies', 'reason', and
+        where it applies 'local' (x, y, v_x, v_y, *p) -> (a_x, a_y) and 'wave' (*p) -> (k, c, alpha, c_w), 'latex'}."""
+        def build():
+            from rayleigh_walker.theory.steps import modes
+            return modes.modes_recipe(self.model())
+        rec = self.recipe("wave-modes", build=build)
+        out = dict(rec["payload"])
+        if out["applies"]:
+            out["local"], out["wave"] = rec["functions"]
+        return out
+
+    def wave_modes_jax(self):
+        """(x, y, v_x, v_y, *p) -> (a_x, a_y) for jax.numpy (theory.steps.modes.jax_local_recipe); needs JAX."""
+        def build():
+            from rayleigh_walker.theory.steps import modes
+            return modes.jax_local_recipe(self.model())
+        return self.recipe("wave-modes-jax", build=build)["functions"][0]
+
     def closed_orbits(self, sense: int = 1):
         """parameters -> [R_1, V_1, R_2, V_2, ...] of the closed-form orbit branches of a sense (mpmath), a recipe
         of its own (theory.steps.circular.closed_form_recipe): a study that needs only the orbit does not build the

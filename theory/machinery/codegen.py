@@ -34,6 +34,8 @@ from pathlib import Path
 from typing import Callable
 
 PUBLIC = ("numpy", "scipy.special", "math", "cmath", "mpmath", "builtins")
+#: tried after PUBLIC, where installed: the functions of code generated for JAX (the mode integrator's backend)
+OPTIONAL = ("jax.numpy",)
 _ENABLED = [os.environ.get("RAYLEIGH_WALKER_NO_CACHE", "") not in ("1", "true", "yes")]
 _MEMORY: dict = {}
 _VERSION: list = []
@@ -120,7 +122,9 @@ def _origin(name: str, obj) -> list:
         return ["module", obj.__name__]
     if isinstance(obj, (int, float, complex)) and not isinstance(obj, bool):
         return ["value", repr(obj)]
-    for mod in PUBLIC:
+    for mod in PUBLIC + OPTIONAL:
+        if mod in OPTIONAL and not str(getattr(obj, "__module__", "") or "").startswith(mod.partition(".")[0]):
+            continue                                   # never import an optional module for another's function
         m = importlib.import_module(mod)
         if getattr(m, name, None) is obj:
             return ["attr", mod, name]
