@@ -15,7 +15,7 @@ $(VENV)/.installed: $(BIN)/python pyproject.toml
 	touch $@
 
 $(VENV)/.installed-test: $(VENV)/.installed pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[test,distributed]'
+	$(BIN)/python -m pip install --quiet -e '.[test,distributed,fast]'
 	touch $@
 
 reproduce: $(VENV)/.installed
@@ -34,6 +34,7 @@ benchmark: $(VENV)/.installed-test
 	$(BIN)/python benchmarks/bench_reproduce.py
 	$(BIN)/python benchmarks/bench_startup.py
 	$(BIN)/python benchmarks/bench_sweep.py
+	$(BIN)/python benchmarks/bench_trajectory.py
 
 clean:
 	rm -rf $(VENV) $(OUT) build *.egg-info

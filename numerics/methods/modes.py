@@ -1,0 +1,312 @@
+"""Trajectories of a path-memory model by its mode form (theory.steps.modes): an ODE of 4 + 2N states, advanced by
+scipy's DOP853 (adaptive, error-controlled, dense output); its cost per step does not grow with the memory.
+
+State (x, y, v_x, v_y, C_1..C_N, S_1..S_N): the amplitudes of cos and sin(k e_j . x(t - sigma)) under the weight
+c_w e^{-alpha sigma}, on the directions theta_j = j pi/N. Right-hand side: a(x, v) + (c k/N) sum_j e_j (S_j cos -
+C_j sin)(k e_j . x); C_j' = c_w cos(k e_j . x) - alpha C_j, S_j' likewise.
+
+The direction count: the smallest N (even, at least 8) whose bound on the force's error at z = k 2 R_max
+(theory.steps.modes: |c| k 2 sum_q (|J_{2qN-1}(z)| + |J_{2qN+1}(z)|)) is below `force_tol` times the bound |c| k
+|c_w|/alpha of the memory force itself: then the rule's error on the force is below force_tol of that scale for
+every past within R_max. The run is checked against R_max: a drop that leaves the disc r <= R_max stops the run
+with a clear error (ModeRangeError: no silent loss of accuracy); it does not make the count grow.
+
+Mean wave field: the amplitudes are kept at AMPLITUDE_ROWS samples (ModeTrajectory.amplitudes); their time mean
+gives phi(x) = (1/N) sum_j (C_j cos + S_j sin)(k e_j . x), whose gradient times c is the mean memory force.
+
+Backends: scipy's DOP853 (solve_ivp: steps in Python) or, where JAX and diffrax are installed (the `fast`
+extra), diffrax's Dopri8 with the step loop compiled by JAX (`run_jax`, about 12 times faster a step here). Both
+are maintained libraries; neither is hand-written.
+
+Starts: `still` (a calm bath: every amplitude zero, no past) or `on_orbit` (a circular orbit's exact past: the
+amplitudes are its memory integrals, reduced exactly to one period as in numerics.methods.memory_orbits).
+Units: the model's own (SI for the path memory).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rayleigh_walker.theory.machinery.validation import ParameterError
+
+FORCE_TOL = 1e-12
+AMPLITUDE_ROWS = 2000            # samples of the amplitudes kept (the mean wave field needs no more)
+MIN_DIRECTIONS = 8
+MAX_DIRECTIONS = 4096
+
+
+class ModeRangeError(RuntimeError):
+    """The drop left the disc r <= R_max for which the direction count was chosen."""
+
+
+def direction_error(N: int, z: float) -> float:
+    """2 sum_{q>=1} (|J_{2qN-1}(z)| + |J_{2qN+1}(z)|): the bound on the force's error of N directions, over |c| k
+    (theory.steps.modes). Summed until the terms fall below 1e-30 of the sum or of 1 (J_n(z) falls
+    super-exponentially for n > e z/2); scipy.special.jv."""
+    from scipy.special import jv
+    total, q = 0.0, 1
+    while True:
+        term = abs(jv(2 * q * N - 1, z)) + abs(jv(2 * q * N + 1, z))
+        total += 2 * term
+        if (2 * q * N > math.e * z / 2 + 10 and term < 1e-30 * max(total, 1.0)) or q > 10000:
+            return total
+        q += 1
+
+
+def directions_for(z: float, alpha: float, coef: float, force_tol: float = FORCE_TOL) -> int:
+    """The smallest even N >= MIN_DIRECTIONS with direction_error(N, z) <= force_tol |c_w|/alpha (the force's scale
+    over |c| k), z = k 2 R_max; ParameterError beyond MAX_DIRECTIONS."""
+    target = force_tol * abs(coef) / alpha
+    N = MIN_DIRECTIONS
+    while direction_error(N, z) > target:
+        N += 2
+        if N > MAX_DIRECTIONS:
+            raise ParameterError(f"max-radius: k 2 R_max = {z:.4g} needs more than {MAX_DIRECTIONS} directions; "
+                                 "allowed: a smaller radius")
+    return N
+
+
+@dataclass
+class ModeTrajectory:
+    """t, states (4, n) = (x, y, v_x, v_y) on the output grid, and the run's facts (meta)."""
+
+    t: np.ndarray
+    states: np.ndarray
+    meta: dict = field(default_factory=dict)
+    amplitude_t: np.ndarray | None = None          # at most AMPLITUDE_ROWS samples of the output grid
+    amplitudes: np.ndarray | None = None           # (rows, 2N): C_1..C_N, S_1..S_N there
+
+
+class ModeSystem:
+    """The mode ODE of a compiled path-memory model at parameter values, with N directions chosen for R_max."""
+
+    def __init__(self, cm, values: dict, max_radius: float, directions: int | None = None,
+                 force_tol: float = FORCE_TOL):
+        info = cm.wave_modes()
+        if not info["applies"]:
+            raise ParameterError(f"method=modes: model {cm.name!r} has no mode form ({info['reason']}); allowed: "
+                                 "--method history")
+        self.cm, self.p = cm, cm.point(values)
+        self._local = info["local"]
+        self.k, self.c, self.alpha, self.coef = (float(v) for v in info["wave"](*self.p))
+        self.max_radius = float(max_radius)
+        self.z = self.k * 2 * self.max_radius
+        self.N = int(directions) if directions else directions_for(self.z, self.alpha, self.coef, force_tol)
+        th = np.arange(self.N) * math.pi / self.N
+        self.ex, self.ey = np.cos(th), np.sin(th)
+        self.error_bound = abs(self.c) * self.k * direction_error(self.N, self.z) * abs(self.coef) / self.alpha
+
+    @property
+    def size(self) -> int:
+        return 4 + 2 * self.N
+
+    def rhs(self, t, s):
+        x, y, vx, vy = s[0], s[1], s[2], s[3]
+        N = self.N
+        C, S = s[4:4 + N], s[4 + N:]
+        ph = self.k * (self.ex * x + self.ey * y)
+        co, si = np.cos(ph), np.sin(ph)
+        w = S * co - C * si
+        g = self.c * self.k / N
+        ax, ay = self._local(x, y, vx, vy, *self.p)
+        out = np.empty_like(s)
+        out[0], out[1] = vx, vy
+        out[2] = ax + g * np.dot(self.ex, w)
+        out[3] = ay + g * np.dot(self.ey, w)
+        out[4:4 + N] = self.coef * co - self.alpha * C
+        out[4 + N:] = self.coef * si - self.alpha * S
+        return out
+
+    # --- starts ----------------------------------------------------------------------------------------
+    def still(self, position, velocity) -> np.ndarray:
+        s = np.zeros(self.size)
+        s[:2], s[2:4] = position, velocity
+        return s
+
+    def on_orbit(self, radius: float, speed: float, sense: int, phase: float = 0.0) -> np.ndarray:
+        """The state at t = 0 on the circular orbit (radius, speed, sense) at angle `phase`, with its exact past:
+        C_j = integral_0^oo cos(k e_j . x(-sigma)) c_w e^{-alpha sigma} d sigma over one period, times 1/(1 -
+        e^{-alpha T}) (exact), by the converged composite Gauss-Legendre rule of memory_orbits."""
+        from rayleigh_walker.numerics.methods.memory_orbits import _converged, composite_rule
+        W = sense * speed / radius
+        T = 2 * math.pi / abs(W)
+        fac = 1.0 / -math.expm1(-self.alpha * T)
+
+        def integrate(panels):
+            sig, wt = composite_rule(np.array([T]), panels)
+            sig, wt = sig[0], wt[0]
+            ang = phase - W * sig
+            ph = self.k * radius * (np.outer(self.ex, np.cos(ang)) + np.outer(self.ey, np.sin(ang)))
+            wgt = wt * self.coef * np.exp(-self.alpha * sig)
+            vals = np.concatenate([np.cos(ph) @ wgt, np.sin(ph) @ wgt]) * fac
+            return vals, np.full(vals.shape, np.sum(np.abs(wgt)) * fac)
+        panels = max(4, int(math.ceil(T / min(1 / self.alpha, math.pi / (self.k * speed + abs(W))))))
+        amps, _ = _converged(integrate, panels)
+        s = np.empty(self.size)
+        s[:4] = (radius * math.cos(phase), radius * math.sin(phase),
+                 -W * radius * math.sin(phase), W * radius * math.cos(phase))
+        s[4:] = amps
+        return s
+
+    # --- the run --------------------------------------------------------------------------------------
+    def _scale(self, s0) -> np.ndarray:
+        """Each state's scale (atol = rtol times it): R_max, twice the initial speed, |c_w|/alpha."""
+        scale = np.empty(self.size)
+        scale[:2] = self.max_radius
+        scale[2:4] = max(abs(s0[2]), abs(s0[3]), 1e-300) * 2 + 1e-300
+        scale[4:] = abs(self.coef) / self.alpha
+        return scale
+
+    def run(self, s0, t_max: float, rtol: float = 1e-10, samples: int | None = None, progress=None,
+            chunks: int = 50, backend: str = "scipy") -> ModeTrajectory:
+        """From s0 over [0, t_max] (atol = rtol times each state's scale), sampled at `samples` + 1 equally spaced
+        times (default 10 per unit of time) from the dense output; in `chunks` pieces, so that progress(done, total)
+        is called and the radius is checked as it goes (ModeRangeError where r > R_max). backend "scipy":
+        scipy's DOP853 (solve_ivp); "jax": diffrax's Dopri8 (order 8, same family) compiled by JAX (`run_jax`)."""
+        if not (t_max > 0 and math.isfinite(t_max)):
+            raise ParameterError(f"t-max={t_max!r}: allowed: a finite number > 0")
+        if backend == "jax":
+            return self.run_jax(s0, t_max, rtol, samples, progress, chunks)
+        if backend != "scipy":
+            raise ParameterError(f"backend={backend!r}: allowed: scipy, jax")
+        from scipy.integrate import solve_ivp
+        n = samples if samples else int(math.ceil(t_max * 10))
+        t_out = np.linspace(0.0, t_max, n + 1)
+        scale = self._scale(s0)
+        atol = rtol * scale
+
+        def leaves(t, s):
+            return s[0] ** 2 + s[1] ** 2 - self.max_radius ** 2
+        leaves.terminal = True
+        leaves.direction = 1
+        out = np.empty((4, t_out.size))
+        keep = np.unique(np.linspace(0, t_out.size - 1, min(AMPLITUDE_ROWS, t_out.size)).round().astype(int))
+        amps = np.empty((keep.size, 2 * self.N))
+        s, t0, k, steps = np.asarray(s0, float), 0.0, 0, 0
+        clock = time.perf_counter()
+        edges = np.linspace(0.0, t_max, chunks + 1)
+        for i in range(chunks):
+            t1 = edges[i + 1]
+            sol = solve_ivp(self.rhs, (t0, t1), s, method="DOP853", rtol=rtol, atol=atol, dense_output=True,
+                            events=leaves)
+            if sol.status < 0:
+                raise RuntimeError(f"DOP853 failed at t = {sol.t[-1]:.6g}: {sol.message}")
+            steps += sol.t.size - 1
+            if sol.status == 1:
+                te = float(sol.t_events[0][0])
+                raise ModeRangeError(f"the drop left the disc r <= {self.max_radius:.6g} (max-radius) at t = {te:.6g}; "
+                                     f"the {self.N} directions were chosen for it: allowed: run again with a larger "
+                                     "--max-radius")
+            j = np.searchsorted(t_out, t1, side="right") if i < chunks - 1 else t_out.size
+            if j > k:
+                out[:, k:j] = sol.sol(t_out[k:j])[:4]
+                rows = np.flatnonzero((keep >= k) & (keep < j))
+                if rows.size:
+                    amps[rows] = sol.sol(t_out[keep[rows]])[4:].T
+                k = j
+            s, t0 = sol.y[:, -1], t1
+            if progress:
+                progress(i + 1, chunks)
+        seconds = time.perf_counter() - clock
+        meta = {"method": "modes", "integrator": "scipy DOP853 (solve_ivp)", "directions": self.N,
+                "states": self.size, "max_radius": self.max_radius,
+                "rtol": rtol, "atol_scale": scale[:5].tolist(), "steps": steps,
+                "error_bound_force": self.error_bound, "integration_seconds": seconds,
+                "wave": {"k": self.k, "c": self.c, "alpha": self.alpha, "c_w": self.coef}}
+        return ModeTrajectory(t_out, out, meta, t_out[keep], amps)
+
+
+    def run_jax(self, s0, t_max: float, rtol: float = 1e-10, samples: int | None = None, progress=None,
+                chunks: int = 50) -> ModeTrajectory:
+        """`run` by diffrax (Dopri8, PID step control, an Event that stops where r > R_max), the right-hand side and
+        the step loop compiled by JAX in double precision: the whole solve runs outside Python (scipy's DOP853
+        steps in Python, about 0.9 ms a step for 76 states against 0.07 ms here). Chunks of equal length and
+        sample count share one compiled solve; its compilation is set-up, timed apart (compile_seconds)."""
+        try:
+            import jax
+            import jax.numpy as jnp
+            import diffrax as dfx
+        except ImportError:
+            raise ParameterError("backend=jax: JAX and diffrax are not installed; allowed: backend scipy, or pip "
+                                 "install 'rayleigh-walker[fast]'") from None
+        jax.config.update("jax_enable_x64", True)
+        from rayleigh_walker.theory.machinery import codegen
+        if codegen.enabled():                        # compiled solves kept beside the generated code
+            jax.config.update("jax_compilation_cache_dir", str(codegen.cache_root() / "jax"))
+        local = self.cm.wave_modes_jax()
+        p = tuple(float(v) for v in self.p)
+        N, k, c, alpha, coef, R = self.N, self.k, self.c, self.alpha, self.coef, self.max_radius
+        ex, ey = jnp.asarray(self.ex), jnp.asarray(self.ey)
+
+        def f(t, s, args):
+            x, y, vx, vy = s[0], s[1], s[2], s[3]
+            C, S = s[4:4 + N], s[4 + N:]
+            ph = k * (ex * x + ey * y)
+            co, si = jnp.cos(ph), jnp.sin(ph)
+            w = S * co - C * si
+            g = c * k / N
+            ax, ay = local(x, y, vx, vy, *p)
+            head = jnp.stack([vx, vy, ax + g * jnp.dot(ex, w), ay + g * jnp.dot(ey, w)])
+            return jnp.concatenate([head, coef * co - alpha * C, coef * si - alpha * S])
+
+        n = samples if samples else int(math.ceil(t_max * 10))
+        m = max(1, int(math.ceil(n / chunks)))                 # samples a chunk: n rounded up to chunks m
+        n = m * chunks
+        a = max(1, int(math.ceil(AMPLITUDE_ROWS / chunks)))    # amplitude samples a chunk
+        t_out = np.linspace(0.0, t_max, n + 1)
+        edges = t_out[::m]
+        scale = self._scale(s0)
+        atol = jnp.asarray(rtol * scale)
+        event = dfx.Event(lambda t, y, args, **kw: y[0] ** 2 + y[1] ** 2 > R * R)
+
+        def solve(y0, t0, t1, ts, ts_amp):
+            sv = dfx.SaveAt(subs=[dfx.SubSaveAt(ts=ts, fn=lambda t, y, args: y[:4]), dfx.SubSaveAt(ts=ts_amp),
+                                  dfx.SubSaveAt(t1=True)])
+            sol = dfx.diffeqsolve(dfx.ODETerm(f), dfx.Dopri8(), t0, t1, None, y0, saveat=sv, event=event,
+                                  stepsize_controller=dfx.PIDController(rtol=rtol, atol=atol),
+                                  max_steps=2**31 - 1, throw=False)
+            return sol.ys, sol.ts[2][-1], sol.stats["num_steps"], sol.result == dfx.RESULTS.successful, \
+                sol.event_mask
+        clock = time.perf_counter()
+        args0 = (jnp.asarray(s0, float), 0.0, float(edges[1]), jnp.asarray(t_out[1:m + 1]),
+                 jnp.linspace(0.0, float(edges[1]), a + 1)[1:])
+        compiled = jax.jit(solve).lower(*args0).compile()
+        compile_seconds = time.perf_counter() - clock
+        out = np.empty((4, t_out.size))
+        out[:, 0] = s0[:4]
+        amp_t, amps = [], []
+        y, steps = jnp.asarray(s0, float), 0
+        clock = time.perf_counter()
+        for i in range(chunks):
+            t0, t1 = float(edges[i]), float(edges[i + 1])
+            ys, t_end, nst, ok, hit = compiled(y, t0, t1, jnp.asarray(t_out[i * m + 1:(i + 1) * m + 1]),
+                                               jnp.linspace(t0, t1, a + 1)[1:])
+            steps += int(nst)
+            if bool(hit):
+                raise ModeRangeError(f"the drop left the disc r <= {R:.6g} (max-radius) at t = {float(t_end):.6g}; "
+                                     f"the {N} directions were chosen for it: allowed: run again with a larger "
+                                     "--max-radius")
+            if not bool(ok):
+                raise RuntimeError(f"diffrax Dopri8 failed between t = {t0:.6g} and {t1:.6g}")
+            out[:, i * m + 1:(i + 1) * m + 1] = np.asarray(ys[0]).T
+            amp_t.append(np.linspace(t0, t1, a + 1)[1:])
+            amps.append(np.asarray(ys[1])[:, 4:])
+            y = ys[2][-1]
+            if progress:
+                progress(i + 1, chunks)
+        seconds = time.perf_counter() - clock
+        meta = {"method": "modes", "integrator": "diffrax Dopri8 (JAX, jit)", "directions": N, "states": self.size,
+                "max_radius": R, "rtol": rtol, "atol_scale": scale[:5].tolist(), "steps": steps,
+                "error_bound_force": self.error_bound, "integration_seconds": seconds,
+                "compile_seconds": compile_seconds,
+                "wave": {"k": k, "c": c, "alpha": alpha, "c_w": coef}}
+        return ModeTrajectory(t_out, out, meta, np.concatenate(amp_t), np.concatenate(amps))
+
+
+def jax_available() -> bool:
+    """Whether the JAX backend can run (JAX and diffrax importable)."""
+    import importlib.util
+    return all(importlib.util.find_spec(m) is not None for m in ("jax", "diffrax"))
