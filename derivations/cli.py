@@ -143,13 +143,15 @@ def build_parser() -> Parser:
     orbit_parser(sub)
     analyze_parser(sub)
     branches_parser(sub)
+    trajectory_parser(sub)
+    statistics_parser(sub)
     for name, sp_ in sub.choices.items():
         run_options(sp_, sweeps=name in SWEEPS)
     return p
 
 
 #: the commands that map work over many tasks (numerics.methods.parallel): they take --workers and --scheduler
-SWEEPS = ("floquet", "reproduce", "branches")
+SWEEPS = ("floquet", "reproduce", "branches", "trajectory")
 
 
 def run_options(sp_, sweeps: bool) -> None:
@@ -286,14 +288,20 @@ output (--json): {{"model", "chiral", "parameters", "orbits": [{{"sense", "radiu
 """
 
 
+def _model_options(parser) -> None:
+    """--model NAME | --model-file PATH, one of them required."""
+    from rayleigh_walker.theory.models import BUILTIN       # a dict of names: no SymPy
+    which = parser.add_mutually_exclusive_group(required=True)
+    which.add_argument("--model", choices=list(BUILTIN), metavar="NAME", help=f"a built-in model: {', '.join(BUILTIN)}")
+    which.add_argument("--model-file", metavar="PATH", help="a Python file that sets MODEL = PlanarModel(...)")
+
+
 def analyze_parser(sub):
     from rayleigh_walker.theory.models import BUILTIN       # a dict of names: no SymPy
     a = sub.add_parser("analyze", help="the whole analysis of a model (built-in or your own file)",
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        description=ANALYZE_HELP.format(models=", ".join(BUILTIN)))
-    which = a.add_mutually_exclusive_group(required=True)
-    which.add_argument("--model", choices=list(BUILTIN), metavar="NAME", help=f"a built-in model: {', '.join(BUILTIN)}")
-    which.add_argument("--model-file", metavar="PATH", help="a Python file that sets MODEL = PlanarModel(...)")
+    _model_options(a)
     a.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter value (a number; repeat for several); the rest keep the model's defaults")
     a.add_argument("--order", type=_count("order", hi=ORDER_MAX), default=3, metavar="N",
@@ -324,12 +332,9 @@ output (--json): {"model", "vary": {"name", "lo", "hi", "n"}, "parameters", "val
 
 
 def branches_parser(sub):
-    from rayleigh_walker.theory.models import BUILTIN
     b = sub.add_parser("branches", help="branches of orbits against one parameter, with their stability",
                        formatter_class=argparse.RawDescriptionHelpFormatter, description=BRANCHES_HELP)
-    which = b.add_mutually_exclusive_group(required=True)
-    which.add_argument("--model", choices=list(BUILTIN), metavar="NAME", help=f"a built-in model: {', '.join(BUILTIN)}")
-    which.add_argument("--model-file", metavar="PATH", help="a Python file that sets MODEL = PlanarModel(...)")
+    _model_options(b)
     b.add_argument("--vary", required=True, metavar="NAME=LO:HI:N",
                    help="the parameter varied, from LO to HI (LO < HI) at N values, 2 <= N <= 10^4")
     b.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
@@ -338,6 +343,135 @@ def branches_parser(sub):
                    help="a memory model: the largest orbit radius sought, > 0 (default: the model's search radius)")
     b.add_argument("--json", action="store_true", help="print JSON (see above)")
     b.add_argument("--plot", metavar="FILE", help="write the figure (PNG)")
+
+
+TRAJECTORY_HELP = """A trajectory of a memory model, long enough for the statistics the experiments study.
+
+method modes (default): where the memory integrand is c grad J_0(k |x - x(t - sigma)|) (the path memory in any
+potential or frame), the wave field on N plane-wave directions with linear amplitude ODEs (derived:
+theory.steps.modes): an ODE of 4 + 2N states, whose cost per step does not grow with the memory, advanced by
+an adaptive, error-controlled integrator with dense output: --backend jax, diffrax's Dopri8 compiled by JAX
+(the `fast` extra; its first run in a process compiles for a few seconds, cached on disk), or --backend scipy,
+scipy's DOP853; auto (default) takes jax where installed. N is chosen so that the rule's error on the memory
+force is below 1e-12 of its scale for every past inside --max-radius (the bound is derived: Bessel functions
+of order 2N at k 2 R_max). A drop that leaves --max-radius stops the run with an error (exit 1): run again
+with a larger radius; N does not grow on its own.
+method history: the path-memory study's RK4 with the stored past (built-in path-memory, from an orbit), the
+independent reference; its cost grows with the memory.
+
+starts: orbit:K, the K-th orbit of `analyze`'s list for these parameters (1-based: sense +1 first, then -1,
+each ascending in radius), at angle 0 with its exact past; still, a drop at --position and --velocity on a
+calm bath (no past). --kick EPS multiplies the position at t = 0 by 1 + EPS.
+
+units: the model's own (SI for the path memory: m, s); sense +1 counter-clockwise.
+output: --out FILE.npz with arrays t, x, y, vx, vy (--samples-per-second, default 10 per unit of time) and meta
+(JSON: model, parameters, method, rtol, directions, error bound, toolkit version); --json prints the meta,
+with integration_seconds (the integrator's own time, set-up excluded). Nothing is written on failure.
+"""
+
+
+def trajectory_parser(sub):
+    t = sub.add_parser("trajectory", help="a long trajectory of a memory model (mode form: diffrax or DOP853)",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, description=TRAJECTORY_HELP)
+    _model_options(t)
+    t.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a parameter value (repeat for several); the rest keep the model's defaults")
+    t.add_argument("--t-max", type=float, required=True, metavar="T", help="duration, in the model's time unit, > 0")
+    t.add_argument("--start", default="orbit:1", metavar="orbit:K|still", help="orbit:K (default orbit:1) or still")
+    t.add_argument("--position", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"),
+                   help="with --start still: the position at t = 0 (default 0 0)")
+    t.add_argument("--velocity", type=float, nargs=2, default=(0.0, 0.0), metavar=("VX", "VY"),
+                   help="with --start still: the velocity at t = 0 (default 0 0)")
+    t.add_argument("--kick", type=float, default=0.0, metavar="EPS", help="position at t = 0 times 1 + EPS (default 0)")
+    t.add_argument("--max-radius", type=float, metavar="R",
+                   help="the disc the drop must stay in, > 0 (default: the model's search radius)")
+    t.add_argument("--method", choices=("modes", "history"), default="modes", help="modes (default) or history")
+    t.add_argument("--backend", choices=("auto", "scipy", "jax"), default="auto",
+                   help="the mode ODE's integrator: scipy (DOP853), jax (diffrax Dopri8 compiled by JAX, the `fast` "
+                        "extra) or auto (jax where installed; default)")
+    t.add_argument("--rtol", type=float, default=1e-10, metavar="R", help="DOP853's relative tolerance, 1e-13 to 1e-3 "
+                   "(default 1e-10)")
+    t.add_argument("--samples-per-second", type=float, default=10.0, metavar="N",
+                   help="output samples per unit of time (default 10)")
+    t.add_argument("--out", required=True, metavar="FILE.npz", help="the trajectory file (an ensemble: FILE_0000.npz, "
+                   "FILE_0001.npz, ...)")
+    t.add_argument("--json", action="store_true", help="print the run's meta as JSON (an ensemble: {\"runs\": [...]})")
+    t.add_argument("--ensemble", type=_count("ensemble", hi=10**5), default=None, metavar="N",
+                   help="N trajectories with kicks spread over [EPS - S, EPS + S] (--kick-spread S), one file each, "
+                        "as tasks of one map (--workers, --scheduler)")
+    t.add_argument("--kick-spread", type=float, default=0.0, metavar="S", help="with --ensemble: the half-width of "
+                   "the kicks (default 0)")
+
+
+def cmd_trajectory(args) -> int:
+    from rayleigh_walker.derivations import trajectories as TJ
+    from rayleigh_walker.derivations.progress import counter
+    from rayleigh_walker.theory import compiled
+    _check_output_file("--out", args.out)
+    if not args.out.endswith(".npz"):
+        from rayleigh_walker.theory.machinery.validation import ParameterError
+        raise ParameterError(f"out={args.out!r}: allowed: a file name ending in .npz")
+    given = _assignments(args.set)
+    cm = compiled.builtin(args.model) if args.model else compiled.from_file(args.model_file)
+    cm.values(**given)
+    if args.ensemble:
+        from rayleigh_walker.theory.machinery.validation import finite_real
+        spread = finite_real("kick-spread", args.kick_spread)
+        kicks = TJ.ensemble_kicks(args.kick, spread, args.ensemble)
+        options = dict(t_max=args.t_max, start=args.start, position=args.position, velocity=args.velocity,
+                       max_radius=args.max_radius, method=args.method, rtol=args.rtol,
+                       samples_per_second=args.samples_per_second, backend=args.backend)
+        TJ.parse_start(args.start)
+        model = ("builtin", args.model) if args.model else ("file", os.path.abspath(args.model_file))
+        with counter("ensemble", len(kicks)) as tick:
+            metas = TJ.ensemble(model, given, options, kicks, args.out, progress=tick)
+        if args.json:
+            print(json.dumps({"runs": metas}, indent=2))
+        else:
+            print(f"{len(metas)} trajectories -> {metas[0]['file']} ... {metas[-1]['file']}")
+        return 0
+    with counter("trajectory", 50) as tick:
+        arrays, meta = TJ.run(cm, given, args.t_max, args.start, args.position, args.velocity, args.kick,
+                              args.max_radius, args.method, args.rtol, args.samples_per_second, progress=tick,
+                              backend=args.backend)
+    TJ.write_npz(args.out, arrays, meta)
+    if args.json:
+        print(json.dumps(meta, indent=2))
+    else:
+        print(f"{meta['method']}: {arrays['t'].size} samples to t = {args.t_max:g} in {meta['integration_seconds']:.2f} s "
+              f"-> {args.out}")
+    return 0
+
+
+STATISTICS_HELP = """Statistics of trajectory files (`trajectory --out`): the histograms of the radius r and of the
+angular momentum per unit mass L = x v_y - y v_x, their means (mean_radius, mean_angular_momentum), and the means
+over sliding windows of 3 memory times (half-overlapping) with their joint distribution; model units.
+--skip T drops t < T of every file (the transient). --json prints everything; --plot FILE draws three panels.
+"""
+
+
+def statistics_parser(sub):
+    s = sub.add_parser("statistics", help="histograms of radius and angular momentum of trajectory files",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, description=STATISTICS_HELP)
+    s.add_argument("files", nargs="+", metavar="FILE.npz")
+    s.add_argument("--skip", type=float, default=0.0, metavar="T", help="drop t < T (default 0)")
+    s.add_argument("--json", action="store_true", help="print the statistics as JSON")
+    s.add_argument("--plot", metavar="FILE", help="write the figure (PNG)")
+
+
+def cmd_statistics(args) -> int:
+    from rayleigh_walker.derivations import trajectories as TJ
+    if args.plot:
+        _check_output_file("--plot", args.plot)
+    stats = TJ.statistics(args.files, args.skip)
+    if args.plot:
+        TJ.plot_statistics(stats, args.plot)
+    if args.json:
+        print(json.dumps(stats))
+    else:
+        print(f"{stats['samples']} samples: mean radius {stats['mean_radius']:.6g}, mean angular momentum "
+              f"{stats['mean_angular_momentum']:.6g} (model units)")
+    return 0
 
 
 def cmd_branches(args) -> int:
@@ -718,7 +852,7 @@ def _where(args):
 
 
 COMMANDS = {"analyze": cmd_analyze, "branches": cmd_branches, "orbit": cmd_orbit, "derive": cmd_derive, "reproduce": cmd_reproduce, "floquet": cmd_floquet, "transient": cmd_transient,
-            "spectrum": cmd_spectrum, "tones": cmd_tones}
+            "spectrum": cmd_spectrum, "tones": cmd_tones, "trajectory": cmd_trajectory, "statistics": cmd_statistics}
 
 
 def main(argv=None) -> int:

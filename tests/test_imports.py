@@ -38,6 +38,7 @@ ALLOWED = {
     f"{D}.report": (T, N, f"{D}.ledger", f"{D}.progress", f"{D}.report"),
     f"{D}.analysis": (T, N, f"{D}.progress"),
     f"{D}.branches": (T, N, f"{D}.analysis", f"{D}.progress"),
+    f"{D}.trajectories": (T, N, f"{D}.progress"),
     f"{D}.progress": (),
     f"{D}.scripts": (f"{D}.cli",),
     f"{D}.cli": (T, N, D),

@@ -1,0 +1,298 @@
+"""`trajectory` and `statistics`: long runs of a memory model and their statistics.
+
+trajectory: a memory model (built in or a file) from a start, by its mode form (numerics.methods.modes: an ODE of
+4 + 2N states, DOP853) where the integrand is c grad J_0(k |x - x_s|), else refused; `--method history` runs the
+path-memory study's history integrator (RK4 with the stored past; the built-in path memory only), the independent
+reference. The mode ODE runs on scipy's DOP853 or, where JAX and diffrax are installed (backend "auto" picks it),
+on diffrax's Dopri8 compiled by JAX. Starts: `orbit:K`, the K-th orbit of `analyze`'s list for these parameters (sense +1 first, then -1,
+each ascending in radius; 1-based) with its exact past; `still`, a drop at a position and velocity on a calm bath.
+`kick` multiplies the position at t = 0 by 1 + kick (the past is kept).
+
+statistics: from trajectory files, the histograms of the radius and of the angular momentum per unit mass L =
+x v_y - y v_x, their means, and their means over sliding windows of WINDOW memory times with the joint
+distribution of the window means (Perrard et al. 2014 find clusters labelled by two integers), and the mean wave
+field (from the mode amplitudes that a `modes` run stores at up to 2000 samples).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+
+import numpy as np
+
+from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
+
+WINDOW = 3.0                       # memory times a sliding window spans
+
+
+def _start_orbit(cm, values, k: int, max_radius):
+    from rayleigh_walker.numerics.methods import memory_orbits as MO
+    found, _ = MO.analysis(cm, values, None, stability=False)
+    if not 1 <= k <= len(found):
+        raise ParameterError(f"start=orbit:{k}: analyze lists {len(found)} orbit(s) for these parameters; allowed: "
+                             f"orbit:1 to orbit:{len(found)}" if found else
+                             f"start=orbit:{k}: analyze finds no orbit for these parameters; allowed: --start still")
+    o = found[k - 1]
+    if o.radius >= max_radius:
+        raise ParameterError(f"max-radius={max_radius!r}: the orbit's radius is {o.radius:.6g}; allowed: a radius "
+                             "larger than the orbit's")
+    return o
+
+
+def parse_start(text: str):
+    """'still' or 'orbit:K' (K >= 1) -> ('still', None) or ('orbit', K)."""
+    if text == "still":
+        return "still", None
+    kind, _, k = text.partition(":")
+    if kind == "orbit" and k.isdigit() and int(k) >= 1:
+        return "orbit", int(k)
+    raise ParameterError(f"start={text!r}: allowed: orbit:K (K = 1, 2, ...: analyze's list) or still")
+
+
+def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.0), velocity=(0.0, 0.0),
+        kick: float = 0.0, max_radius: float | None = None, method: str = "modes", rtol: float = 1e-10,
+        samples_per_second: float = 10.0, progress=None, backend: str = "auto") -> tuple[dict, dict]:
+    """(arrays {t, x, y, vx, vy}, meta) of one trajectory (see the module docstring); model units."""
+    from rayleigh_walker.theory.machinery.codegen import toolkit_version
+    values = cm.values(**given)
+    if not cm.has_memory:
+        raise ParameterError(f"model {cm.name!r} has no memory term; allowed: a memory model (for an ODE model use "
+                             "`transient`)")
+    t_max = finite_real("t-max", t_max, positive=True)
+    kick = finite_real("kick", kick)
+    rtol = finite_real("rtol", rtol, positive=True)
+    if not 1e-13 <= rtol <= 1e-3:
+        raise ParameterError(f"rtol={rtol!r}: allowed: 1e-13 to 1e-3")
+    sps = finite_real("samples-per-second", samples_per_second, positive=True)
+    n = int(math.ceil(t_max * sps))
+    if n > 10**8:
+        raise ParameterError(f"samples-per-second={sps!r}: {n} samples over t-max; allowed: at most 1e8 samples")
+    search = cm.search_at(values)
+    r_max = finite_real("max-radius", max_radius, positive=True) if max_radius is not None else \
+        float(search["radius"][1])
+    kind, k = parse_start(start)
+    meta = {"model": cm.name, "parameters": values, "units": cm.units, "start": start, "kick": kick,
+            "t_max": t_max, "toolkit_version": toolkit_version()}
+    if method == "modes":
+        from rayleigh_walker.numerics.methods.modes import ModeSystem
+        ms = ModeSystem(cm, values, r_max)
+        if kind == "orbit":
+            o = _start_orbit(cm, values, k, r_max)
+            s0 = ms.on_orbit(o.radius, o.speed, o.sense)
+            meta["orbit"] = {"sense": o.sense, "radius": o.radius, "speed": o.speed}
+        else:
+            pos = tuple(finite_real("position", v) for v in position)
+            vel = tuple(finite_real("velocity", v) for v in velocity)
+            if math.hypot(*pos) >= r_max:
+                raise ParameterError(f"position={pos}: at radius {math.hypot(*pos):.6g}; allowed: inside max-radius "
+                                     f"{r_max:.6g}")
+            s0 = ms.still(pos, vel)
+        s0[:2] *= 1 + kick
+        if math.hypot(s0[0], s0[1]) >= r_max:
+            raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
+        from rayleigh_walker.numerics.methods.modes import jax_available
+        if backend == "auto":
+            backend = "jax" if jax_available() else "scipy"
+        tr = ms.run(s0, t_max, rtol=rtol, samples=n, progress=progress, backend=backend)
+        meta |= tr.meta | {"memory_time": 1 / ms.alpha}
+        t, st = tr.t, tr.states
+        extra = {"amplitude_t": tr.amplitude_t, "amplitudes": tr.amplitudes}
+    elif method == "history":
+        t, st, info = _history(cm, values, k if kind == "orbit" else None, kick, t_max, n, r_max)
+        meta |= info
+        extra = {}
+    else:
+        raise ParameterError(f"method={method!r}: allowed: modes, history")
+    arrays = {"t": t, "x": st[0], "y": st[1], "vx": st[2], "vy": st[3], **extra}
+    return arrays, meta
+
+
+def _history(cm, values, k, kick, t_max, n, r_max):
+    """The path-memory study's history integrator (RK4, the stored past), the reference: the built-in path memory
+    (its parameters) from an orbit's past only."""
+    import time
+    from rayleigh_walker.numerics.studies import pathmemory as PM
+    from rayleigh_walker.theory.compiled import builtin
+    if cm.key != builtin("path-memory").key:
+        raise ParameterError(f"method=history: model {cm.name!r}; allowed: the built-in path-memory (the history "
+                             "integrator is that study's), else --method modes")
+    if k is None:
+        raise ParameterError("method=history: the integrator needs a past; allowed: --start orbit:K")
+    o = _start_orbit(cm, values, k, r_max)
+    if o.sense != 1:
+        raise ParameterError(f"start=orbit:{k}: a clockwise orbit; allowed with method=history: a counter-clockwise "
+                             "one (the study's history is counter-clockwise)")
+    p = PM.PathMemoryParameters(**{name: values[name] for name in PM.NAMES})
+    orbit = PM.Orbit(o.radius, o.orbital_frequency, o.speed)
+    T = 2 * math.pi / o.orbital_frequency
+    clock = time.perf_counter()
+    tr = PM.integrate(p, PM.on_orbit(orbit, kick), t_max, step=PM.default_step(p, T))
+    seconds = time.perf_counter() - clock
+    t = np.linspace(0.0, t_max, n + 1)
+    st = np.array([np.interp(t, tr.t, tr.states[i]) for i in range(4)])
+    return t, st, {"method": "history", "step": tr.step, "integration_seconds": seconds, "memory_time": p.T_M,
+                   "orbit": {"sense": o.sense, "radius": o.radius, "speed": o.speed},
+                   "note": "RK4 at a fixed step with the stored past; sampled by linear interpolation of the step grid"}
+
+
+def write_npz(path: str, arrays: dict, meta: dict) -> None:
+    """The arrays and meta (JSON text) into path, through a temporary file beside it (nothing half-written)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".rw-", suffix=".npz", dir=folder)
+    os.close(fd)
+    try:
+        np.savez_compressed(tmp, meta=np.array(json.dumps(meta)), **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def read_npz(path: str) -> tuple[dict, dict]:
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            arrays = {k: f[k] for k in ("t", "x", "y", "vx", "vy")}
+            arrays |= {k: f[k] for k in ("amplitude_t", "amplitudes") if k in f.files}
+            meta = json.loads(str(f["meta"]))
+    except (OSError, KeyError, ValueError) as err:
+        raise OSError(f"{path!r}: not a trajectory file of `trajectory --out` ({err})") from None
+    return arrays, meta
+
+
+def statistics(paths, skip: float = 0.0, bins: int = 60) -> dict:
+    """Histograms of r and L = x v_y - y v_x over every file (after t >= skip), their means, and the means over
+    sliding windows of WINDOW memory times (half-overlapping) with their joint histogram."""
+    skip = finite_real("skip", skip)
+    rs, Ls, wr, wL, memory = [], [], [], [], set()
+    amp_sum, amp_n, wave, extent = None, 0, None, 0.0
+    for path in paths:
+        a, meta = read_npz(path)
+        if "amplitudes" in a and meta.get("wave"):
+            sel = a["amplitude_t"] >= skip
+            if wave is None or meta["wave"] == wave and a["amplitudes"].shape[1] == amp_sum.size:
+                wave = meta["wave"]
+                amp_sum = (0 if amp_sum is None else amp_sum) + a["amplitudes"][sel].sum(axis=0)
+                amp_n += int(sel.sum())
+                extent = max(extent, 1.1 * float(np.max(np.hypot(a["x"], a["y"]))))
+        keep = a["t"] >= skip
+        if keep.sum() < 2:
+            raise ParameterError(f"skip={skip!r}: leaves fewer than 2 samples of {path!r} (t-max {a['t'][-1]:.6g})")
+        t = a["t"][keep]
+        r = np.hypot(a["x"][keep], a["y"][keep])
+        L = a["x"][keep] * a["vy"][keep] - a["y"][keep] * a["vx"][keep]
+        rs.append(r)
+        Ls.append(L)
+        Tm = float(meta.get("memory_time", 0.0))
+        memory.add(Tm)
+        dt = t[1] - t[0]
+        w = max(2, int(round(WINDOW * Tm / dt))) if Tm > 0 else max(2, t.size // 20)
+        for i in range(0, t.size - w + 1, max(1, w // 2)):
+            wr.append(float(np.mean(r[i:i + w])))
+            wL.append(float(np.mean(L[i:i + w])))
+    r, L = np.concatenate(rs), np.concatenate(Ls)
+    hr, er = np.histogram(r, bins=bins)
+    hL, eL = np.histogram(L, bins=bins)
+    out = {"files": list(paths), "samples": int(r.size), "skip": skip, "mean_radius": float(np.mean(r)),
+           "mean_angular_momentum": float(np.mean(L)),
+           "radius_histogram": {"edges": er.tolist(), "counts": hr.tolist()},
+           "angular_momentum_histogram": {"edges": eL.tolist(), "counts": hL.tolist()},
+           "window_memory_times": WINDOW, "memory_times": sorted(memory),
+           "windows": {"mean_radius": wr, "mean_angular_momentum": wL}}
+    if amp_n:
+        out["mean_wave_field"] = mean_field(amp_sum / amp_n, wave["k"], extent)
+    if len(wr) >= 2:
+        h2, xe, ye = np.histogram2d(wr, wL, bins=min(40, max(2, len(wr) // 4)))
+        out["joint_window_histogram"] = {"radius_edges": xe.tolist(), "angular_momentum_edges": ye.tolist(),
+                                         "counts": h2.astype(int).tolist()}
+    return out
+
+
+def mean_field(amps, k: float, extent: float, n: int = 161) -> dict:
+    """phi(x) = (1/N) sum_j (C_j cos + S_j sin)(k e_j . x) of the mean amplitudes on an n x n grid over [-extent,
+    extent]^2 (numerics.methods.modes: c grad phi is the mean memory force)."""
+    N = amps.size // 2
+    th = np.arange(N) * math.pi / N
+    g = np.linspace(-extent, extent, n)
+    X, Y = np.meshgrid(g, g)
+    ph = k * (X[..., None] * np.cos(th) + Y[..., None] * np.sin(th))
+    phi = (np.cos(ph) @ amps[:N] + np.sin(ph) @ amps[N:]) / N
+    return {"extent": extent, "grid": g.tolist(), "phi": phi.tolist(),
+            "note": "phi = (1/N) sum_j (C_j cos + S_j sin)(k e_j . x), time-averaged; c grad phi is the mean force"}
+
+
+def plot_statistics(stats: dict, path: str) -> None:
+    """Three panels: the radius histogram, the angular-momentum histogram, the window means' joint distribution."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    field_ = stats.get("mean_wave_field")
+    fig, ax = plt.subplots(1, 4 if field_ else 3, figsize=(16 if field_ else 12, 3.8))
+    for a, key, label in ((ax[0], "radius_histogram", "r"), (ax[1], "angular_momentum_histogram", "L = x v_y - y v_x")):
+        h = stats[key]
+        e = np.array(h["edges"])
+        a.stairs(h["counts"], e)
+        a.set_xlabel(label + " (model units)")
+        a.set_ylabel("samples")
+        a.ticklabel_format(axis="x", style="sci", scilimits=(-3, 3))
+    ax[2].plot(stats["windows"]["mean_radius"], stats["windows"]["mean_angular_momentum"], ".", ms=2)
+    ax[2].set_xlabel(f"mean r over {stats['window_memory_times']:g} memory times")
+    ax[2].set_ylabel("mean L over the window")
+    ax[2].ticklabel_format(style="sci", scilimits=(-3, 3))
+    if field_:
+        e = field_["extent"]
+        im = ax[3].imshow(np.array(field_["phi"]), origin="lower", extent=(-e, e, -e, e), cmap="RdBu_r")
+        fig.colorbar(im, ax=ax[3], shrink=0.8)
+        ax[3].set_title("mean wave field phi (time average)", fontsize=8)
+        ax[3].set_xlabel("x")
+        ax[3].set_ylabel("y")
+    fig.suptitle(f"{len(stats['files'])} file(s), {stats['samples']} samples; mean r = {stats['mean_radius']:.4g}, "
+                 f"mean L = {stats['mean_angular_momentum']:.4g}", fontsize=9)
+    fig.tight_layout()
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".rw-", suffix=".png", dir=folder)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=120)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+# --- ensembles: many trajectories through the one map ------------------------------------------------------
+
+def ensemble_paths(out: str, n: int) -> list[str]:
+    """out = 'runs.npz' -> ['runs_0000.npz', ...] (one file a trajectory)."""
+    stem = out[:-4] if out.endswith(".npz") else out
+    return [f"{stem}_{i:04d}.npz" for i in range(n)]
+
+
+def ensemble_kicks(kick: float, spread: float, n: int) -> list[float]:
+    """n kicks linearly spaced over [kick - spread, kick + spread] (kick itself for n = 1)."""
+    return [float(kick)] if n == 1 else [float(v) for v in np.linspace(kick - spread, kick + spread, n)]
+
+
+def _ensemble_task(item) -> dict:
+    """One trajectory of an ensemble, in whatever process runs it: the model compiled there (from the cache), the
+    run, its own file written atomically; returns its meta."""
+    from rayleigh_walker.theory import compiled
+    (kind, name), given, options, path = item
+    cm = compiled.builtin(name) if kind == "builtin" else compiled.from_file(name)
+    arrays, meta = run(cm, given, **options)
+    write_npz(path, arrays, meta)
+    return {**meta, "file": path}
+
+
+def ensemble(model: tuple, given: dict, options: dict, kicks, out: str, executor="default", progress=None) -> list[dict]:
+    """Trajectories at each kick (numerics.methods.parallel.map_tasks: serially, on local processes or Dask), each
+    written to its own file (ensemble_paths); the metas in the order of kicks. executor as map_tasks' ("default":
+    what the CLI's --workers/--scheduler set, else a local pool; None: serially). Deterministic: the same files
+    and numbers wherever the tasks ran."""
+    from rayleigh_walker.numerics.methods.parallel import map_tasks
+    paths = ensemble_paths(out, len(kicks))
+    items = [(model, given, {**options, "kick": k}, p) for k, p in zip(kicks, paths)]
+    return map_tasks(_ensemble_task, items, executor, progress)

@@ -1,0 +1,213 @@
+"""Trajectories at high memory: the mode form derived (theory.steps.modes), its convergence in the number of
+directions against the derived bound, the mode integrator against the exact orbits and against the history
+integrator, and the `trajectory` / `statistics` commands."""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from rayleigh_walker.numerics.methods import memory_orbits as MO
+from rayleigh_walker.numerics.methods.modes import ModeSystem, direction_error
+from rayleigh_walker.numerics.studies import pathmemory as PM
+from rayleigh_walker.theory.compiled import builtin
+from rayleigh_walker.theory.steps import modes
+
+
+def _cli(*argv):
+    return subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", *argv], capture_output=True,
+                          text=True)
+
+
+def test_the_path_memory_integrand_is_found_as_a_gradient_of_j0():
+    from rayleigh_walker.theory.machinery import symbols as S
+    from rayleigh_walker.theory.paper import pathmemory as pm
+    wf = modes.wave_form(pm.model())
+    assert sp.simplify(wf.k - S.k_F) == 0
+    assert sp.simplify(wf.c + pm.g * pm.A / S.T_F) == 0          # b = -(g A/T_F) grad J_0: -m g grad h / m
+    d = modes.mode_form(pm.model())
+    kinds = [s.kind for s in d.steps]
+    assert kinds[0] == "premise" and "differentiate" in kinds
+
+
+def test_another_kernel_has_no_mode_form_and_says_why():
+    from rayleigh_walker import PlanarModel
+    x, y, vx, vy, xs, ys, s = sp.symbols("x y v_x v_y x_s y_s sigma", real=True)
+    d = sp.sqrt((x - xs) ** 2 + (y - ys) ** 2)
+    damped = PlanarModel(name="damped-j1", position=(x, y), velocity=(vx, vy), acceleration=(-vx - x, -vy - y),
+                         parameters={}, memory=tuple(sp.besselj(1, d) * sp.exp(-d) * (c - cs) / d
+                                                     for c, cs in ((x, xs), (y, ys))),
+                         lagged=(xs, ys), lag=s, weight=sp.exp(-s), search={"radius": (0, 3), "speed": (0, 2)})
+    wf = modes.wave_form(damped)
+    assert wf.k is None and "grad_x J_0" in wf.reason
+
+
+def test_the_mode_force_converges_in_the_directions_within_the_derived_bound():
+    """On a circular orbit's exact past, the mode force c k/N sum e_j (S_j cos - C_j sin) at t = 0 against the
+    memory integral of b itself (memory_orbits' balances: the generic quadrature), for growing N."""
+    cm = builtin("path-memory")
+    vals = cm.values(Me=20.0)
+    p = PM.PathMemoryParameters.default(Me=20.0)
+    o = PM.orbits(p, stability=False)[-1]
+    mm = MO.MemoryModel(cm, vals, 1)
+    loc = np.array(cm.memory("balance_local", 1)(o.radius, o.speed, *cm.point(vals)), float)
+    rad, tan = mm.balances(o.radius, o.speed)
+    exact = np.array([float(rad), float(tan)]) - loc                 # the memory parts at (R, 0), moving along +y
+    errors = []
+    for N in (8, 16, 24, 32, 40):
+        ms = ModeSystem(cm, vals, o.radius, directions=N)
+        st = ms.on_orbit(o.radius, o.speed, 1)
+        a = ms.rhs(0.0, st)[2:4] - np.array(ms._local(*st[:4], *ms.p), float)
+        err = float(np.max(np.abs(a - exact)))
+        errors.append(err)
+        assert err <= ms.error_bound * 1.01 + 1e-12 * np.max(np.abs(exact))
+    assert errors[-1] < 1e-10 * np.max(np.abs(exact)) < errors[0]
+    assert direction_error(40, 2 * p.k_F * o.radius) < direction_error(20, 2 * p.k_F * o.radius)
+
+
+@pytest.mark.parametrize("Me", [10.0, 40.0])
+def test_the_mode_integrator_holds_the_exact_orbit(Me):
+    cm = builtin("path-memory")
+    p = PM.PathMemoryParameters.default(Me=Me)
+    o = PM.orbits(p, stability=False)[0]
+    ms = ModeSystem(cm, cm.values(Me=Me), 3 * p.lambda_F)
+    T = 2 * math.pi / o.orbital_frequency
+    tr = ms.run(ms.on_orbit(o.radius, o.speed, 1), 3 * T, rtol=1e-11)
+    assert np.max(np.abs(np.hypot(*tr.states[:2]) / o.radius - 1)) < 1e-9
+
+
+@pytest.mark.slow
+def test_the_history_integrator_converges_to_the_mode_integrator_on_a_kicked_orbit():
+    """The independent reference: the path-memory study's RK4 with the stored past, against the mode ODE, after
+    the same kick of the position at t = 0 (the past kept), at Me = 10. The history integrator's stored past holds
+    the kicked point at t = 0, a jump its quadrature weighs by O(h): it converges to the modes at first order."""
+    cm = builtin("path-memory")
+    p = PM.PathMemoryParameters.default(Me=10.0)
+    o = PM.orbits(p, stability=False)[0]
+    T = 2 * math.pi / o.orbital_frequency
+    ms = ModeSystem(cm, cm.values(Me=10.0), 3 * p.lambda_F)
+    s0 = ms.on_orbit(o.radius, o.speed, 1)
+    s0[:2] *= 1.01
+    tm = ms.run(s0, 2 * T, rtol=1e-11, samples=400)
+    rm = np.hypot(*tm.states[:2])
+    dev = np.max(np.abs(rm / o.radius - 1))
+    assert dev > 1e-2                                        # the kick is seen
+    diffs = []
+    for f in (2, 4):
+        th = PM.integrate(p, PM.on_orbit(o, 0.01), 2 * T, step=PM.default_step(p, T) / f)
+        diffs.append(np.max(np.abs(rm - np.interp(tm.t, th.t, th.r))) / o.radius)
+    assert diffs[1] < 0.6 * diffs[0] and diffs[1] < 0.03 * dev
+
+
+def test_trajectory_and_statistics_commands(tmp_path):
+    out = tmp_path / "a.npz"
+    res = _cli("trajectory", "--model", "path-memory", "--set", "Me=20", "--t-max", "5", "--kick", "0.001",
+               "--out", str(out), "--json", "--quiet")
+    assert res.returncode == 0, res.stderr
+    meta = json.loads(res.stdout)
+    assert meta["method"] == "modes" and meta["directions"] >= 8 and meta["integration_seconds"] > 0
+    with np.load(out) as f:
+        assert f["t"].size == 51 and json.loads(str(f["meta"]))["toolkit_version"] == meta["toolkit_version"]
+        r = np.hypot(f["x"], f["y"])
+    assert abs(r[0] / meta["orbit"]["radius"] - 1.001) < 1e-12
+    st = _cli("statistics", str(out), "--skip", "1", "--json", "--plot", str(tmp_path / "s.png"))
+    assert st.returncode == 0, st.stderr
+    stats = json.loads(st.stdout)
+    assert stats["mean_radius"] == pytest.approx(float(np.mean(r[10:])), rel=1e-12)
+    assert {"mean_angular_momentum", "radius_histogram", "angular_momentum_histogram", "windows"} <= set(stats)
+    assert (tmp_path / "s.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("argv, what", [
+    (["--t-max", "0"], "t-max"),
+    (["--t-max", "5", "--start", "orbit:0"], "start"),
+    (["--t-max", "5", "--start", "orbit:99"], "orbit:99"),
+    (["--t-max", "5", "--rtol", "1"], "rtol"),
+    (["--t-max", "5", "--max-radius", "-1"], "max-radius"),
+    (["--t-max", "5", "--start", "still", "--position", "1", "0"], "position"),
+])
+def test_trajectory_bad_input_is_one_line_exit_2_and_writes_nothing(argv, what, tmp_path):
+    out = tmp_path / "b.npz"
+    res = _cli("trajectory", "--model", "path-memory", *argv, "--out", str(out))
+    assert res.returncode == 2 and what in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_history_method_is_refused_for_another_model(tmp_path):
+    res = _cli("trajectory", "--model", "path-memory-rotating", "--t-max", "1", "--method", "history",
+               "--out", str(tmp_path / "c.npz"))
+    assert res.returncode == 2 and "method=history" in res.stderr and not list(tmp_path.iterdir())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model, given", [
+    ("path-memory", {"Me": 10.0}), ("path-memory", {"Me": 20.0}),
+    ("path-memory-rotating", {"Me": 10.0, "kappa": 1e-6}), ("path-memory-rotating", {"Me": 20.0, "kappa": 1e-6}),
+])
+def test_kicked_orbits_grow_or_decay_at_the_rate_of_their_rightmost_root(model, given):
+    """The mode integrator from an orbit's exact past, kicked; the rate of r(t) - R by the matrix pencil
+    (PM.measured_rate) against the rightmost non-neutral characteristic root of memory_orbits, within 3%. On the
+    rotating bath with a weak well (kappa > 0: no translation pair, whose neutral drift would hide the rate)."""
+    from types import SimpleNamespace
+    cm = builtin(model)
+    vals = cm.values(**given)
+    orbs, _ = MO.analysis(cm, vals)
+    o = next(q for q in orbs if q.rightmost is not None)
+    lam = o.rightmost
+    T = 2 * math.pi / o.orbital_frequency
+    growing = lam.real > 0
+    t_end = min(12 * T, math.log(1e4) / lam.real) if growing else min(40 * T, 6 / abs(lam.real))
+    ms = ModeSystem(cm, vals, cm.search_at(vals)["radius"][1])
+    s0 = ms.on_orbit(o.radius, o.speed, o.sense)
+    s0[:2] *= 1 + (1e-7 if growing else 1e-4)
+    tr = ms.run(s0, t_end, rtol=1e-12, samples=int(100 * t_end / T))
+    traj = SimpleNamespace(t=tr.t, r=np.hypot(*tr.states[:2]))
+    rate, _ = PM.measured_rate(traj, SimpleNamespace(radius=o.radius, orbital_frequency=o.orbital_frequency))
+    assert rate == pytest.approx(lam.real, rel=0.03)
+
+
+def test_an_ensemble_writes_one_file_a_run_and_does_not_depend_on_the_executor(tmp_path):
+    runs = {}
+    for workers in ("1", "2"):
+        d = tmp_path / workers
+        d.mkdir()
+        res = _cli("trajectory", "--model", "path-memory", "--set", "Me=20", "--t-max", "4", "--kick", "0.01",
+                   "--ensemble", "3", "--kick-spread", "0.005", "--out", str(d / "e.npz"), "--workers", workers,
+                   "--json", "--quiet")
+        assert res.returncode == 0, res.stderr
+        metas = json.loads(res.stdout)["runs"]
+        assert [m["kick"] for m in metas] == pytest.approx([0.005, 0.01, 0.015], rel=1e-12)
+        assert sorted(p.name for p in d.iterdir()) == ["e_0000.npz", "e_0001.npz", "e_0002.npz"]
+        runs[workers] = [dict(np.load(d / f"e_000{i}.npz")) for i in range(3)]
+    for a, b in zip(runs["1"], runs["2"]):
+        for key in ("t", "x", "y", "vx", "vy", "amplitudes"):
+            assert np.array_equal(a[key], b[key]), key
+
+
+def test_the_jax_backend_agrees_with_scipys_dop853():
+    """diffrax's Dopri8 compiled by JAX against scipy's DOP853 on the same mode ODE (a kicked stable orbit, Me = 10):
+    two maintained integrators, one trajectory; and the same samples of the amplitudes' time grid."""
+    cm = builtin("path-memory")
+    p = PM.PathMemoryParameters.default(Me=10.0)
+    o = PM.orbits(p, stability=False)[0]
+    ms = ModeSystem(cm, cm.values(Me=10.0), 3 * p.lambda_F)
+    s0 = ms.on_orbit(o.radius, o.speed, 1)
+    s0[:2] *= 1.01
+    a = ms.run(s0, 10.0, rtol=1e-12, samples=200)
+    b = ms.run(s0, 10.0, rtol=1e-12, samples=200, backend="jax")
+    assert b.meta["integrator"].startswith("diffrax") and a.meta["integrator"].startswith("scipy")
+    assert np.array_equal(a.t, b.t)
+    assert np.max(np.abs(a.states - b.states)[:2]) < 1e-9 * o.radius
+    assert np.max(np.abs(a.states - b.states)[2:]) < 1e-9 * o.speed
+
+
+def test_the_jax_backend_stops_where_the_drop_leaves_the_disc():
+    from rayleigh_walker.numerics.methods.modes import ModeRangeError
+    cm = builtin("path-memory-rotating")
+    vals = cm.values(Me=20.0)
+    ms = ModeSystem(cm, vals, 0.01)
+    with pytest.raises(ModeRangeError, match="left the disc"):
+        ms.run(ms.still((0.002, 0.0), (0.0, 0.01)), 60.0, backend="jax")
