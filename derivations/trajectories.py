@@ -24,7 +24,12 @@ import numpy as np
 
 from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
-WINDOW = 3.0                       # memory times a sliding window spans
+
+
+def start_orbit(cm, values, k: int, max_radius) -> tuple:
+    """(sense, radius, speed) of the K-th orbit of analyze's list (see _start_orbit)."""
+    o = _start_orbit(cm, values, k, max_radius)
+    return o.sense, o.radius, o.speed
 
 
 def _start_orbit(cm, values, k: int, max_radius):
@@ -53,8 +58,10 @@ def parse_start(text: str):
 
 def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.0), velocity=(0.0, 0.0),
         kick: float = 0.0, max_radius: float | None = None, method: str = "modes", rtol: float = 1e-10,
-        samples_per_second: float = 10.0, progress=None, backend: str = "auto") -> tuple[dict, dict]:
-    """(arrays {t, x, y, vx, vy}, meta) of one trajectory (see the module docstring); model units."""
+        samples_per_second: float = 10.0, progress=None, backend: str = "auto",
+        orbit: tuple | None = None) -> tuple[dict, dict]:
+    """(arrays {t, x, y, vx, vy}, meta) of one trajectory (see the module docstring); model units. orbit: the
+    start's (sense, radius, speed) where the caller found it already (an ensemble: once for all its runs)."""
     from rayleigh_walker.theory.machinery.codegen import toolkit_version
     values = cm.values(**given)
     if not cm.has_memory:
@@ -79,9 +86,9 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
         from rayleigh_walker.numerics.methods.modes import ModeSystem
         ms = ModeSystem(cm, values, r_max)
         if kind == "orbit":
-            o = _start_orbit(cm, values, k, r_max)
-            s0 = ms.on_orbit(o.radius, o.speed, o.sense)
-            meta["orbit"] = {"sense": o.sense, "radius": o.radius, "speed": o.speed}
+            sense, radius, speed = orbit if orbit else start_orbit(cm, values, k, r_max)
+            s0 = ms.on_orbit(radius, speed, sense)
+            meta["orbit"] = {"sense": sense, "radius": radius, "speed": speed}
         else:
             pos = tuple(finite_real("position", v) for v in position)
             vel = tuple(finite_real("velocity", v) for v in velocity)
@@ -163,64 +170,10 @@ def read_npz(path: str) -> tuple[dict, dict]:
 
 
 def statistics(paths, skip: float = 0.0, bins: int = 60) -> dict:
-    """Histograms of r and L = x v_y - y v_x over every file (after t >= skip), their means, and the means over
-    sliding windows of WINDOW memory times (half-overlapping) with their joint histogram."""
-    skip = finite_real("skip", skip)
-    rs, Ls, wr, wL, memory = [], [], [], [], set()
-    amp_sum, amp_n, wave, extent = None, 0, None, 0.0
-    for path in paths:
-        a, meta = read_npz(path)
-        if "amplitudes" in a and meta.get("wave"):
-            sel = a["amplitude_t"] >= skip
-            if wave is None or meta["wave"] == wave and a["amplitudes"].shape[1] == amp_sum.size:
-                wave = meta["wave"]
-                amp_sum = (0 if amp_sum is None else amp_sum) + a["amplitudes"][sel].sum(axis=0)
-                amp_n += int(sel.sum())
-                extent = max(extent, 1.1 * float(np.max(np.hypot(a["x"], a["y"]))))
-        keep = a["t"] >= skip
-        if keep.sum() < 2:
-            raise ParameterError(f"skip={skip!r}: leaves fewer than 2 samples of {path!r} (t-max {a['t'][-1]:.6g})")
-        t = a["t"][keep]
-        r = np.hypot(a["x"][keep], a["y"][keep])
-        L = a["x"][keep] * a["vy"][keep] - a["y"][keep] * a["vx"][keep]
-        rs.append(r)
-        Ls.append(L)
-        Tm = float(meta.get("memory_time", 0.0))
-        memory.add(Tm)
-        dt = t[1] - t[0]
-        w = max(2, int(round(WINDOW * Tm / dt))) if Tm > 0 else max(2, t.size // 20)
-        for i in range(0, t.size - w + 1, max(1, w // 2)):
-            wr.append(float(np.mean(r[i:i + w])))
-            wL.append(float(np.mean(L[i:i + w])))
-    r, L = np.concatenate(rs), np.concatenate(Ls)
-    hr, er = np.histogram(r, bins=bins)
-    hL, eL = np.histogram(L, bins=bins)
-    out = {"files": list(paths), "samples": int(r.size), "skip": skip, "mean_radius": float(np.mean(r)),
-           "mean_angular_momentum": float(np.mean(L)),
-           "radius_histogram": {"edges": er.tolist(), "counts": hr.tolist()},
-           "angular_momentum_histogram": {"edges": eL.tolist(), "counts": hL.tolist()},
-           "window_memory_times": WINDOW, "memory_times": sorted(memory),
-           "windows": {"mean_radius": wr, "mean_angular_momentum": wL}}
-    if amp_n:
-        out["mean_wave_field"] = mean_field(amp_sum / amp_n, wave["k"], extent)
-    if len(wr) >= 2:
-        h2, xe, ye = np.histogram2d(wr, wL, bins=min(40, max(2, len(wr) // 4)))
-        out["joint_window_histogram"] = {"radius_edges": xe.tolist(), "angular_momentum_edges": ye.tolist(),
-                                         "counts": h2.astype(int).tolist()}
-    return out
-
-
-def mean_field(amps, k: float, extent: float, n: int = 161) -> dict:
-    """phi(x) = (1/N) sum_j (C_j cos + S_j sin)(k e_j . x) of the mean amplitudes on an n x n grid over [-extent,
-    extent]^2 (numerics.methods.modes: c grad phi is the mean memory force)."""
-    N = amps.size // 2
-    th = np.arange(N) * math.pi / N
-    g = np.linspace(-extent, extent, n)
-    X, Y = np.meshgrid(g, g)
-    ph = k * (X[..., None] * np.cos(th) + Y[..., None] * np.sin(th))
-    phi = (np.cos(ph) @ amps[:N] + np.sin(ph) @ amps[N:]) / N
-    return {"extent": extent, "grid": g.tolist(), "phi": phi.tolist(),
-            "note": "phi = (1/N) sum_j (C_j cos + S_j sin)(k e_j . x), time-averaged; c grad phi is the mean force"}
+    """The statistics (numerics.methods.trajectory_stats.statistics) of trajectory files; "files" lists them."""
+    from rayleigh_walker.numerics.methods.trajectory_stats import statistics as of_runs
+    runs = [read_npz(p) for p in paths]
+    return {"files": list(paths), **of_runs(runs, skip, bins, labels=list(paths))}
 
 
 def plot_statistics(stats: dict, path: str) -> None:
@@ -248,7 +201,7 @@ def plot_statistics(stats: dict, path: str) -> None:
         ax[3].set_title("mean wave field phi (time average)", fontsize=8)
         ax[3].set_xlabel("x")
         ax[3].set_ylabel("y")
-    fig.suptitle(f"{len(stats['files'])} file(s), {stats['samples']} samples; mean r = {stats['mean_radius']:.4g}, "
+    fig.suptitle(f"{stats.get('title', str(len(stats.get('files', []))) + ' file(s)')}, {stats['samples']} samples; mean r = {stats['mean_radius']:.4g}, "
                  f"mean L = {stats['mean_angular_momentum']:.4g}", fontsize=9)
     fig.tight_layout()
     folder = os.path.dirname(os.path.abspath(path))
@@ -293,6 +246,16 @@ def ensemble(model: tuple, given: dict, options: dict, kicks, out: str, executor
     what the CLI's --workers/--scheduler set, else a local pool; None: serially). Deterministic: the same files
     and numbers wherever the tasks ran."""
     from rayleigh_walker.numerics.methods.parallel import map_tasks
+    from rayleigh_walker.theory import compiled
     paths = ensemble_paths(out, len(kicks))
+    kind, k = parse_start(options.get("start", "orbit:1"))
+    if kind == "orbit" and options.get("method", "modes") == "modes":
+        # the start's orbit found once, here, for every run (its search costs more than a short run)
+        cm = compiled.builtin(model[1]) if model[0] == "builtin" else compiled.from_file(model[1])
+        values = cm.values(**given)
+        r_max = options.get("max_radius")
+        r_max = float(cm.search_at(values)["radius"][1]) if r_max is None else finite_real("max-radius", r_max,
+                                                                                              positive=True)
+        options = {**options, "orbit": start_orbit(cm, values, k, r_max)}
     items = [(model, given, {**options, "kick": k}, p) for k, p in zip(kicks, paths)]
     return map_tasks(_ensemble_task, items, executor, progress)

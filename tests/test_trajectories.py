@@ -211,3 +211,39 @@ def test_the_jax_backend_stops_where_the_drop_leaves_the_disc():
     ms = ModeSystem(cm, vals, 0.01)
     with pytest.raises(ModeRangeError, match="left the disc"):
         ms.run(ms.still((0.002, 0.0), (0.0, 0.01)), 60.0, backend="jax")
+
+
+def test_a_weight_of_two_exponentials_has_two_sets_of_amplitudes_and_the_right_force():
+    """The path memory with w = 0.6 e^{-sigma/T_1} + 0.4 e^{-sigma/T_2}: the mode force on a circle's past against the
+    memory integral of b itself by scipy quad, period by period (independent of the modes)."""
+    import dataclasses
+    from scipy.integrate import quad
+    from scipy.special import j1
+    from rayleigh_walker.theory import compiled
+    from rayleigh_walker.theory.machinery import symbols as S
+    from rayleigh_walker.theory.paper import pathmemory as pm
+    base = pm.model()
+    sig = base.lag
+    two = dataclasses.replace(base, name="two-exponentials",
+                              weight=sp.Rational(3, 5) * sp.exp(-sig / (S.T_F * 10)) + sp.Rational(2, 5) * sp.exp(-sig / (S.T_F * 30)))
+    wf = modes.wave_form(two)
+    assert len(wf.rates) == 2
+    cm = compiled.of_model(two)
+    vals = cm.values()
+    ms = ModeSystem(cm, vals, 0.01)
+    assert ms.terms == 2 and ms.size == 4 + 4 * ms.N
+    R, V = 0.005, 0.009
+    st = ms.on_orbit(R, V, 1)
+    a = ms.rhs(0.0, st)[2:4] - np.array(ms._local(*st[:4], *ms.p), float)
+    p = PM.PathMemoryParameters.default(**{k: vals[k] for k in PM.NAMES})
+    W, k, C = V / R, p.k_F, p.g * p.A * p.k_F / p.T_F
+
+    def b(s, i):
+        d = np.array([R - R * math.cos(W * s), R * math.sin(W * s)])
+        r = math.hypot(*d)
+        return C * j1(k * r) * d[i] / r if r > 0 else 0.0
+    T = 2 * math.pi / W
+    w = lambda s: 0.6 * math.exp(-s / (p.T_F * 10)) + 0.4 * math.exp(-s / (p.T_F * 30))
+    ref = [sum(quad(lambda s: b(s, i) * w(s), n * T, (n + 1) * T, limit=200, epsabs=0, epsrel=1e-12)[0]
+               for n in range(int(40 * p.T_F * 30 / T) + 1)) for i in (0, 1)]
+    assert np.allclose(a, ref, rtol=1e-8, atol=1e-10 * np.max(np.abs(ref)))

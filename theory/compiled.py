@@ -97,7 +97,14 @@ def _spec(model):
                                    for k, v in model.search.items()
                                    if any(sp.sympify(e).free_symbols for e in v)}
     if model.has_memory:
-        _memory_spec(model, add, payload)
+        try:
+            _memory_spec(model, add, payload)
+        except ModelError as err:
+            # a weight the orbit search cannot reduce (not one exponential): the model still compiles, for what
+            # needs no orbit (a trajectory of its mode form); the orbit search refuses it with this reason
+            payload["memory"] = {"unsupported": str(err)}
+            payload["senses"] = {}
+            payload["notes"].append(f"memory orbits: {err}")
         return {"functions": fns, "payload": payload}
     for b in circular.balances(model):
         s = b.sense

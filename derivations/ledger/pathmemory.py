@@ -53,7 +53,7 @@ def _compute(_=None) -> dict:
         t_end = min(8 * T, math.log(1e3) / max(o.rightmost.real, 1e-3 / T))
         traj = PM.integrate(p, PM.on_orbit(o, 1e-6), t_end, step=PM.default_step(p, T))
         tr = {"orbit": o, "t": traj.t, "r": traj.r, "measured": PM.measured_rate(traj, o), "step": traj.step}
-    return {"path": path, "map": mp, "transient": tr, "bath": bath_low_memory()}
+    return {"path": path, "map": mp, "transient": tr, "bath": bath_low_memory(), "high": high_memory_run()}
 
 
 def _drop(vals: dict) -> "PM.PathMemoryParameters":
@@ -132,6 +132,42 @@ def bath_low_memory() -> list[dict]:
                     "ratio_free": R * 2 * BATH_OMEGA / p.free_speed, "ratio_orbit": R * 2 * BATH_OMEGA / V,
                     "low_memory": boost})
     return out
+
+
+#: the report's trajectory at high memory: the stated drop in its well at Me = 100, started on its smallest orbit
+#: kicked by 1%, for HIGH_T seconds (about 270 orbital periods), by the mode integrator (scipy's DOP853: the same
+#: numbers with or without the `fast` extra), inside a disc of HIGH_RADIUS
+HIGH_MEMORY, HIGH_T, HIGH_KICK, HIGH_RADIUS, HIGH_SKIP = 100.0, 1000.0, 0.01, 0.04, 20.0
+
+
+def high_memory_run() -> dict:
+    """The statistics of the report's high-memory trajectory (numerics.methods.trajectory_stats), and its path
+    every 0.5 s, from the results cache where the same code computed them (else about 20 s on one core)."""
+    from pathlib import Path
+    from rayleigh_walker.theory.machinery import codegen
+
+    def compute():
+        from rayleigh_walker.numerics.methods.modes import ModeSystem
+        from rayleigh_walker.numerics.methods.trajectory_stats import statistics
+        from rayleigh_walker.theory.compiled import builtin
+        cm = builtin("path-memory")
+        vals = cm.values(Me=HIGH_MEMORY)
+        o = MO.MemoryModel(cm, vals, 1).orbits(*MO.search_ranges(cm, None, vals))[0]
+        ms = ModeSystem(cm, vals, HIGH_RADIUS)
+        s0 = ms.on_orbit(o.radius, o.speed, 1)
+        s0[:2] *= 1 + HIGH_KICK
+        tr = ms.run(s0, HIGH_T, rtol=1e-10, samples=int(10 * HIGH_T))
+        arrays = {"t": tr.t, "x": tr.states[0], "y": tr.states[1], "vx": tr.states[2], "vy": tr.states[3],
+                  "amplitude_t": tr.amplitude_t, "amplitudes": tr.amplitudes}
+        meta = tr.meta | {"memory_time": 1 / ms.alpha}
+        stats = statistics([(arrays, meta)], HIGH_SKIP)
+        return {"stats": stats, "path": [tr.states[0][::5].tolist(), tr.states[1][::5].tolist()],
+                "orbit_radius": o.radius, "directions": ms.N, "steps": tr.meta["steps"]}
+    inputs = {"Me": HIGH_MEMORY, "t": HIGH_T, "kick": HIGH_KICK, "radius": HIGH_RADIUS, "skip": HIGH_SKIP}
+    here = Path(__file__).resolve()
+    data, hit = codegen.cached_result("path-memory-high-memory-trajectory", inputs, compute,
+                                      sources=(Path(MO.__file__).resolve().parent.parent, here.parent))
+    return {**data, "cached": hit}
 
 
 _AHEAD = parallel.Ahead()

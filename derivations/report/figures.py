@@ -410,6 +410,19 @@ def fig_pm_branches_bath(folder, **_):
                    "path memory on a rotating bath (models/builtin/path_memory_rotating.py): sense -1 full, +1 faded")
 
 
+@figure("pathmemory_high_memory.png")
+def fig_pm_high_memory(folder, **_):
+    """The stated drop in its well at Me = 100 (derivations.ledger.pathmemory.high_memory_run): histograms of the
+    radius and of the angular momentum, their means over windows of 3 memory times, and the mean wave field, by
+    the mode integrator (derivations.trajectories.plot_statistics, as `statistics --plot`)."""
+    from rayleigh_walker.derivations import trajectories as TJ
+    from rayleigh_walker.derivations.ledger import pathmemory as L
+    h = L.runs()["high"]
+    stats = dict(h["stats"], title=f"path memory in a well, Me = {L.HIGH_MEMORY:g}, {L.HIGH_T:g} s from its smallest "
+                                   f"orbit kicked by {100 * L.HIGH_KICK:g}% ({h['directions']} directions)")
+    TJ.plot_statistics(stats, os.path.join(folder, "pathmemory_high_memory.png"))
+
+
 @figure("pathmemory_transient.png")
 def fig_pm_transient(folder, **_):
     """An unstable orbit of the stated drop: |r/R - 1| of the integrator started on it (kicked by 1e-6) against

@@ -140,6 +140,9 @@ class MemoryModel:
     """A compiled memory model at parameter values, for one sense: its balances and characteristic function."""
 
     def __init__(self, cm, values: dict, sense: int):
+        from rayleigh_walker.theory.machinery.validation import ModelError
+        if "unsupported" in cm.payload["memory"]:
+            raise ModelError(cm.payload["memory"]["unsupported"])
         self.cm, self.sense = cm, sense
         self.p = cm.point(values)
         self.alpha = float(cm.memory("rate")(*self.p))

@@ -57,8 +57,9 @@ def direction_error(N: int, z: float) -> float:
 
 
 def directions_for(z: float, alpha: float, coef: float, force_tol: float = FORCE_TOL) -> int:
-    """The smallest even N >= MIN_DIRECTIONS with direction_error(N, z) <= force_tol |c_w|/alpha (the force's scale
-    over |c| k), z = k 2 R_max; ParameterError beyond MAX_DIRECTIONS."""
+    """The smallest even N >= MIN_DIRECTIONS with direction_error(N, z) <= force_tol |coef|/alpha (the force's scale
+    over |c| k: sum_i |c_i|/alpha_i for a weight of several exponentials, passed as coef with alpha = 1),
+    z = k 2 R_max; ParameterError beyond MAX_DIRECTIONS."""
     target = force_tol * abs(coef) / alpha
     N = MIN_DIRECTIONS
     while direction_error(N, z) > target:
@@ -80,8 +81,44 @@ class ModeTrajectory:
     amplitudes: np.ndarray | None = None           # (rows, 2N): C_1..C_N, S_1..S_N there
 
 
+_COMPILED: dict = {}             # compiled JAX solves of this process, by (model key, N, m, a)
+
+
+def _jax_solve(local, N: int, n: int, dfx, jnp):
+    """The chunk solve for JAX (diffrax Dopri8, PID control, the leaving Event), parameters as arguments; n sets of
+    N amplitudes (the weight's exponentials)."""
+    nN = n * N
+
+    def f(t, s, args):
+        p, wave, alphas, coefs, ex, ey = args
+        k, c = wave[0], wave[1]
+        x, y, vx, vy = s[0], s[1], s[2], s[3]
+        C, S = s[4:4 + nN].reshape(n, N), s[4 + nN:].reshape(n, N)
+        ph = k * (ex * x + ey * y)
+        co, si = jnp.cos(ph), jnp.sin(ph)
+        w = S.sum(axis=0) * co - C.sum(axis=0) * si
+        g = c * k / N
+        ax, ay = local(x, y, vx, vy, *[p[i] for i in range(p.shape[0])])
+        head = jnp.stack([vx, vy, ax + g * jnp.dot(ex, w), ay + g * jnp.dot(ey, w)])
+        dC = coefs[:, None] * co - alphas[:, None] * C
+        dS = coefs[:, None] * si - alphas[:, None] * S
+        return jnp.concatenate([head, dC.ravel(), dS.ravel()])
+
+    def solve(y0, t0, t1, ts, ts_amp, params):
+        p, wave, alphas, coefs, rtol, atol, ex, ey = params
+        event = dfx.Event(lambda t, y, args, **kw: y[0] ** 2 + y[1] ** 2 > wave[2])
+        sv = dfx.SaveAt(subs=[dfx.SubSaveAt(ts=ts, fn=lambda t, y, args: y[:4]), dfx.SubSaveAt(ts=ts_amp),
+                              dfx.SubSaveAt(t1=True)])
+        sol = dfx.diffeqsolve(dfx.ODETerm(f), dfx.Dopri8(), t0, t1, None, y0, args=(p, wave, alphas, coefs, ex, ey),
+                              saveat=sv, event=event, stepsize_controller=dfx.PIDController(rtol=rtol, atol=atol),
+                              max_steps=2**31 - 1, throw=False)
+        return sol.ys, sol.ts[2][-1], sol.stats["num_steps"], sol.result == dfx.RESULTS.successful, sol.event_mask
+    return solve
+
+
 class ModeSystem:
-    """The mode ODE of a compiled path-memory model at parameter values, with N directions chosen for R_max."""
+    """The mode ODE of a compiled path-memory model at parameter values, with N directions chosen for R_max; a
+    weight of n exponentials has n sets of amplitudes (state 4 + 2 n N: C of every set, then S)."""
 
     def __init__(self, cm, values: dict, max_radius: float, directions: int | None = None,
                  force_tol: float = FORCE_TOL):
@@ -91,34 +128,52 @@ class ModeSystem:
                                  "--method history")
         self.cm, self.p = cm, cm.point(values)
         self._local = info["local"]
-        self.k, self.c, self.alpha, self.coef = (float(v) for v in info["wave"](*self.p))
+        wave = [float(v) for v in info["wave"](*self.p)]
+        n = int(info.get("terms", 1))
+        self.k, self.c = wave[0], wave[1]
+        self.alphas, self.coefs = np.array(wave[2:2 + n]), np.array(wave[2 + n:2 + 2 * n])
+        self.alpha = float(np.min(self.alphas))            # the slowest decay: 1/alpha is the memory time
+        self.force_scale = float(np.sum(np.abs(self.coefs) / self.alphas))   # |integral of w|, bounded
+        self.terms = n
         self.max_radius = float(max_radius)
         self.z = self.k * 2 * self.max_radius
-        self.N = int(directions) if directions else directions_for(self.z, self.alpha, self.coef, force_tol)
+        self.N = int(directions) if directions else directions_for(self.z, 1.0, self.force_scale, force_tol)
         th = np.arange(self.N) * math.pi / self.N
         self.ex, self.ey = np.cos(th), np.sin(th)
-        self.error_bound = abs(self.c) * self.k * direction_error(self.N, self.z) * abs(self.coef) / self.alpha
+        self.error_bound = abs(self.c) * self.k * direction_error(self.N, self.z) * self.force_scale
 
     @property
     def size(self) -> int:
-        return 4 + 2 * self.N
+        return 4 + 2 * self.terms * self.N
+
+    def _split(self, s):
+        nN = self.terms * self.N
+        return s[4:4 + nN].reshape(self.terms, self.N), s[4 + nN:].reshape(self.terms, self.N)
 
     def rhs(self, t, s):
         x, y, vx, vy = s[0], s[1], s[2], s[3]
-        N = self.N
-        C, S = s[4:4 + N], s[4 + N:]
+        N, nN = self.N, self.terms * self.N
+        C, S = self._split(s)
         ph = self.k * (self.ex * x + self.ey * y)
         co, si = np.cos(ph), np.sin(ph)
-        w = S * co - C * si
+        w = S.sum(axis=0) * co - C.sum(axis=0) * si
         g = self.c * self.k / N
         ax, ay = self._local(x, y, vx, vy, *self.p)
         out = np.empty_like(s)
         out[0], out[1] = vx, vy
         out[2] = ax + g * np.dot(self.ex, w)
         out[3] = ay + g * np.dot(self.ey, w)
-        out[4:4 + N] = self.coef * co - self.alpha * C
-        out[4 + N:] = self.coef * si - self.alpha * S
+        out[4:4 + nN] = (self.coefs[:, None] * co - self.alphas[:, None] * C).ravel()
+        out[4 + nN:] = (self.coefs[:, None] * si - self.alphas[:, None] * S).ravel()
         return out
+
+    def summed(self, amps: np.ndarray) -> np.ndarray:
+        """Amplitude rows (..., 2 n N) -> (..., 2 N): each direction's C and S summed over the weight's
+        exponentials (the field and the force see only the sums)."""
+        nN = self.terms * self.N
+        C = amps[..., :nN].reshape(amps.shape[:-1] + (self.terms, self.N)).sum(axis=-2)
+        S = amps[..., nN:].reshape(amps.shape[:-1] + (self.terms, self.N)).sum(axis=-2)
+        return np.concatenate([C, S], axis=-1)
 
     # --- starts ----------------------------------------------------------------------------------------
     def still(self, position, velocity) -> np.ndarray:
@@ -128,23 +183,23 @@ class ModeSystem:
 
     def on_orbit(self, radius: float, speed: float, sense: int, phase: float = 0.0) -> np.ndarray:
         """The state at t = 0 on the circular orbit (radius, speed, sense) at angle `phase`, with its exact past:
-        C_j = integral_0^oo cos(k e_j . x(-sigma)) c_w e^{-alpha sigma} d sigma over one period, times 1/(1 -
-        e^{-alpha T}) (exact), by the converged composite Gauss-Legendre rule of memory_orbits."""
+        C_ij = integral_0^oo cos(k e_j . x(-sigma)) c_i e^{-alpha_i sigma} d sigma over one period, times 1/(1 -
+        e^{-alpha_i T}) (exact), by the converged composite Gauss-Legendre rule of memory_orbits."""
         from rayleigh_walker.numerics.methods.memory_orbits import _converged, composite_rule
         W = sense * speed / radius
         T = 2 * math.pi / abs(W)
-        fac = 1.0 / -math.expm1(-self.alpha * T)
+        fac = 1.0 / -np.expm1(-self.alphas * T)                       # (n,)
 
         def integrate(panels):
             sig, wt = composite_rule(np.array([T]), panels)
             sig, wt = sig[0], wt[0]
             ang = phase - W * sig
             ph = self.k * radius * (np.outer(self.ex, np.cos(ang)) + np.outer(self.ey, np.sin(ang)))
-            wgt = wt * self.coef * np.exp(-self.alpha * sig)
-            vals = np.concatenate([np.cos(ph) @ wgt, np.sin(ph) @ wgt]) * fac
-            return vals, np.full(vals.shape, np.sum(np.abs(wgt)) * fac)
-        panels = max(4, int(math.ceil(T / min(1 / self.alpha, math.pi / (self.k * speed + abs(W))))))
-        amps, _ = _converged(integrate, panels)
+            wgt = wt * self.coefs[:, None] * np.exp(-self.alphas[:, None] * sig) * fac[:, None]   # (n, nodes)
+            vals = np.concatenate([(wgt @ np.cos(ph).T).ravel(), (wgt @ np.sin(ph).T).ravel()])
+            return vals, np.full(vals.shape, np.sum(np.abs(wgt)))
+        width = min(1 / float(np.max(self.alphas)), math.pi / (self.k * speed + abs(W)))
+        amps, _ = _converged(integrate, max(4, int(math.ceil(T / width))))
         s = np.empty(self.size)
         s[:4] = (radius * math.cos(phase), radius * math.sin(phase),
                  -W * radius * math.sin(phase), W * radius * math.cos(phase))
@@ -152,12 +207,17 @@ class ModeSystem:
         return s
 
     # --- the run --------------------------------------------------------------------------------------
+    def _wave(self) -> dict:
+        return {"k": self.k, "c": self.c, "alphas": self.alphas.tolist(), "c_w": self.coefs.tolist()}
+
     def _scale(self, s0) -> np.ndarray:
         """Each state's scale (atol = rtol times it): R_max, twice the initial speed, |c_w|/alpha."""
         scale = np.empty(self.size)
         scale[:2] = self.max_radius
         scale[2:4] = max(abs(s0[2]), abs(s0[3]), 1e-300) * 2 + 1e-300
-        scale[4:] = abs(self.coef) / self.alpha
+        nN = self.terms * self.N
+        per = np.repeat(np.abs(self.coefs) / self.alphas, self.N)
+        scale[4:4 + nN], scale[4 + nN:] = per, per
         return scale
 
     def run(self, s0, t_max: float, rtol: float = 1e-10, samples: int | None = None, progress=None,
@@ -184,7 +244,7 @@ class ModeSystem:
         leaves.direction = 1
         out = np.empty((4, t_out.size))
         keep = np.unique(np.linspace(0, t_out.size - 1, min(AMPLITUDE_ROWS, t_out.size)).round().astype(int))
-        amps = np.empty((keep.size, 2 * self.N))
+        amps = np.empty((keep.size, 2 * self.terms * self.N))
         s, t0, k, steps = np.asarray(s0, float), 0.0, 0, 0
         clock = time.perf_counter()
         edges = np.linspace(0.0, t_max, chunks + 1)
@@ -214,9 +274,8 @@ class ModeSystem:
         meta = {"method": "modes", "integrator": "scipy DOP853 (solve_ivp)", "directions": self.N,
                 "states": self.size, "max_radius": self.max_radius,
                 "rtol": rtol, "atol_scale": scale[:5].tolist(), "steps": steps,
-                "error_bound_force": self.error_bound, "integration_seconds": seconds,
-                "wave": {"k": self.k, "c": self.c, "alpha": self.alpha, "c_w": self.coef}}
-        return ModeTrajectory(t_out, out, meta, t_out[keep], amps)
+                "error_bound_force": self.error_bound, "integration_seconds": seconds, "wave": self._wave()}
+        return ModeTrajectory(t_out, out, meta, t_out[keep], self.summed(amps))
 
 
     def run_jax(self, s0, t_max: float, rtol: float = 1e-10, samples: int | None = None, progress=None,
@@ -237,21 +296,7 @@ class ModeSystem:
         if codegen.enabled():                        # compiled solves kept beside the generated code
             jax.config.update("jax_compilation_cache_dir", str(codegen.cache_root() / "jax"))
         local = self.cm.wave_modes_jax()
-        p = tuple(float(v) for v in self.p)
-        N, k, c, alpha, coef, R = self.N, self.k, self.c, self.alpha, self.coef, self.max_radius
-        ex, ey = jnp.asarray(self.ex), jnp.asarray(self.ey)
-
-        def f(t, s, args):
-            x, y, vx, vy = s[0], s[1], s[2], s[3]
-            C, S = s[4:4 + N], s[4 + N:]
-            ph = k * (ex * x + ey * y)
-            co, si = jnp.cos(ph), jnp.sin(ph)
-            w = S * co - C * si
-            g = c * k / N
-            ax, ay = local(x, y, vx, vy, *p)
-            head = jnp.stack([vx, vy, ax + g * jnp.dot(ex, w), ay + g * jnp.dot(ey, w)])
-            return jnp.concatenate([head, coef * co - alpha * C, coef * si - alpha * S])
-
+        N, R = self.N, self.max_radius
         n = samples if samples else int(math.ceil(t_max * 10))
         m = max(1, int(math.ceil(n / chunks)))                 # samples a chunk: n rounded up to chunks m
         n = m * chunks
@@ -259,21 +304,17 @@ class ModeSystem:
         t_out = np.linspace(0.0, t_max, n + 1)
         edges = t_out[::m]
         scale = self._scale(s0)
-        atol = jnp.asarray(rtol * scale)
-        event = dfx.Event(lambda t, y, args, **kw: y[0] ** 2 + y[1] ** 2 > R * R)
-
-        def solve(y0, t0, t1, ts, ts_amp):
-            sv = dfx.SaveAt(subs=[dfx.SubSaveAt(ts=ts, fn=lambda t, y, args: y[:4]), dfx.SubSaveAt(ts=ts_amp),
-                                  dfx.SubSaveAt(t1=True)])
-            sol = dfx.diffeqsolve(dfx.ODETerm(f), dfx.Dopri8(), t0, t1, None, y0, saveat=sv, event=event,
-                                  stepsize_controller=dfx.PIDController(rtol=rtol, atol=atol),
-                                  max_steps=2**31 - 1, throw=False)
-            return sol.ys, sol.ts[2][-1], sol.stats["num_steps"], sol.result == dfx.RESULTS.successful, \
-                sol.event_mask
+        # everything that varies from run to run is an argument: one compilation per (model, N, m, a) and process
+        params = (jnp.asarray(np.array(self.p, float)), jnp.asarray([self.k, self.c, R * R]),
+                  jnp.asarray(self.alphas), jnp.asarray(self.coefs),
+                  jnp.asarray(rtol), jnp.asarray(rtol * scale), jnp.asarray(self.ex), jnp.asarray(self.ey))
+        key = (self.cm.key, N, self.terms, m, a)
         clock = time.perf_counter()
-        args0 = (jnp.asarray(s0, float), 0.0, float(edges[1]), jnp.asarray(t_out[1:m + 1]),
-                 jnp.linspace(0.0, float(edges[1]), a + 1)[1:])
-        compiled = jax.jit(solve).lower(*args0).compile()
+        if key not in _COMPILED:
+            _COMPILED[key] = jax.jit(_jax_solve(local, N, self.terms, dfx, jnp)).lower(
+                jnp.asarray(s0, float), 0.0, float(edges[1]), jnp.asarray(t_out[1:m + 1]),
+                jnp.linspace(0.0, float(edges[1]), a + 1)[1:], params).compile()
+        compiled = _COMPILED[key]
         compile_seconds = time.perf_counter() - clock
         out = np.empty((4, t_out.size))
         out[:, 0] = s0[:4]
@@ -283,7 +324,7 @@ class ModeSystem:
         for i in range(chunks):
             t0, t1 = float(edges[i]), float(edges[i + 1])
             ys, t_end, nst, ok, hit = compiled(y, t0, t1, jnp.asarray(t_out[i * m + 1:(i + 1) * m + 1]),
-                                               jnp.linspace(t0, t1, a + 1)[1:])
+                                               jnp.linspace(t0, t1, a + 1)[1:], params)
             steps += int(nst)
             if bool(hit):
                 raise ModeRangeError(f"the drop left the disc r <= {R:.6g} (max-radius) at t = {float(t_end):.6g}; "
@@ -301,9 +342,8 @@ class ModeSystem:
         meta = {"method": "modes", "integrator": "diffrax Dopri8 (JAX, jit)", "directions": N, "states": self.size,
                 "max_radius": R, "rtol": rtol, "atol_scale": scale[:5].tolist(), "steps": steps,
                 "error_bound_force": self.error_bound, "integration_seconds": seconds,
-                "compile_seconds": compile_seconds,
-                "wave": {"k": k, "c": c, "alpha": alpha, "c_w": coef}}
-        return ModeTrajectory(t_out, out, meta, np.concatenate(amp_t), np.concatenate(amps))
+                "compile_seconds": compile_seconds, "wave": self._wave()}
+        return ModeTrajectory(t_out, out, meta, np.concatenate(amp_t), self.summed(np.concatenate(amps)))
 
 
 def jax_available() -> bool:

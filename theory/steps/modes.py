@@ -2,7 +2,7 @@
 
 Applies to a memory model whose integrand is the gradient of a J_0 of k |x - x(t - sigma)|,
 
-    x'' = a(x, v) + integral_0^oo c grad_x J_0(k |x - x_s|) w(sigma) d sigma,   w = c_w e^{-alpha sigma},
+    x'' = a(x, v) + integral_0^oo c grad_x J_0(k |x - x_s|) w(sigma) d sigma,   w = sum_i c_i e^{-alpha_i sigma},
 
 in any potential or frame (a(x, v) is anything: a well, a Coriolis force, drag). `wave_form` finds k and c in
 the model's integrand (a Bessel function J_0 or J_1 of k |x - x_s|, checked to be c grad_x J_0 term by term);
@@ -16,7 +16,8 @@ The derivation (`mode_form`, with its provenance):
    integral is c (1/N) sum_j grad_x [cos(k e_j . x) C_j + sin(k e_j . x) S_j] with the amplitudes
    C_j(t) = integral_0^oo cos(k e_j . x(t - sigma)) w(sigma) d sigma and S_j likewise with sin.
 3. Leibniz's rule (SymPy differentiates the integral over the past, s = t - sigma from -oo to t):
-   C_j' = c_w cos(k e_j . x(t)) - alpha C_j, S_j' = c_w sin(k e_j . x(t)) - alpha S_j. Linear, driven by the drop.
+   C_j' = c_w cos(k e_j . x(t)) - alpha C_j, S_j' = c_w sin(k e_j . x(t)) - alpha S_j. Linear, driven by the drop;
+   a weight that is a sum of exponentials has one set of amplitudes per exponential, and the force sums them.
 4. The force: c (1/N) sum_j k e_j (S_j cos(k e_j . x) - C_j sin(k e_j . x)) (SymPy's gradient).
 
 Error of N directions (`direction_error`): by the Jacobi-Anger expansion cos(z cos t) = J_0(z) + 2 sum_n (-1)^n
@@ -39,13 +40,13 @@ from rayleigh_walker.theory.machinery.derived import Derived, Trace
 
 @dataclass(frozen=True)
 class WaveForm:
-    """k and c of b = c grad_x J_0(k |x - x_s|) (expressions in the parameters), with the weight's rate and
-    coefficient; or `reason` why the model is not of that form (k, c None)."""
+    """k and c of b = c grad_x J_0(k |x - x_s|) (expressions in the parameters), with the rates and coefficients of
+    the weight's exponentials; or `reason` why the model is not of that form (k, c None)."""
 
     k: sp.Expr | None
     c: sp.Expr | None
-    rate: sp.Expr | None = None
-    coefficient: sp.Expr | None = None
+    rates: tuple = ()                  # alpha_i of w = sum_i c_i e^{-alpha_i sigma}
+    coefficients: tuple = ()           # c_i
     reason: str = ""
 
 
@@ -68,12 +69,28 @@ def wave_form(model) -> WaveForm:
     c = sp.simplify(b[0] / grad[0]) if grad[0] != 0 else sp.nan
     if c.free_symbols & states or not all(sp.simplify(e) == 0 for e in (b - c * grad)):
         return WaveForm(None, None, reason="the memory integrand is not c grad_x J_0(k |x - x(t - sigma)|)")
-    from rayleigh_walker.theory.steps.corotating import exponential_weight
-    try:
-        rate, coef = exponential_weight(model)
-    except Exception as err:                     # a weight that is not one exponential: named, not analysed
-        return WaveForm(None, None, reason=f"the weight is not c e^{{-alpha sigma}} ({err})")
-    return WaveForm(k, c, rate, coef)
+    terms = exponential_terms(model)
+    if isinstance(terms, str):
+        return WaveForm(None, None, reason=terms)
+    return WaveForm(k, c, tuple(r for r, _ in terms), tuple(w for _, w in terms))
+
+
+def exponential_terms(model):
+    """[(alpha_i, c_i)] with the weight w = sum_i c_i e^{-alpha_i sigma}, each alpha_i > 0 at the model's values; or
+    the reason (a string) where it is not of that form."""
+    sig = model.lag
+    out = []
+    for term in sp.Add.make_args(sp.expand(model.weight)):
+        if not term.has(sig):
+            return f"the weight {model.weight} has a term {term} that does not decay; allowed: sum_i c_i e^{{-alpha_i sigma}}"
+        rate = sp.simplify(-sp.diff(term, sig) / term)
+        if rate.has(sig):
+            return f"the weight's term {term} is not c e^{{-alpha sigma}}; allowed: a sum of exponentials"
+        at = dict(model.parameters)
+        if not float(rate.subs(at)) > 0:
+            return f"the weight's term {term} does not decay (alpha = {rate}); allowed: alpha > 0"
+        out.append((rate, sp.simplify(term * sp.exp(rate * sig))))
+    return out
 
 
 def mode_form(model) -> Derived:
@@ -92,15 +109,17 @@ def mode_form(model) -> Derived:
               sp.Eq(sp.Symbol("b"), wf.c * sp.Symbol("grad_x") * sp.besselj(0, wf.k * sp.Symbol("|d|"))))
     # the amplitude: C(t) = integral_{-oo}^t f(s) c_w e^{-alpha (t - s)} ds, differentiated by Leibniz's rule
     f = sp.Function("f")
-    C = sp.Integral(f(s) * wf.coefficient * sp.exp(-wf.rate * (t - s)), (s, -sp.oo, t))
-    dC = sp.simplify(sp.diff(C, t) + wf.rate * C)
-    expected = wf.coefficient * f(t)
-    if sp.simplify(dC - expected) != 0:
-        raise RuntimeError(f"the amplitude equation is not C' = c_w f(t) - alpha C: {dC}")
     Cs, Ss = sp.symbols("C_j S_j", real=True)
-    tr.record("differentiate", "the amplitudes C_j, S_j of cos, sin(k e_j . x(t - sigma)) under the weight, by "
-              "Leibniz's rule: C_j' + alpha C_j = c_w f(t)", sp.Eq(sp.Symbol("C_j'"), expected.subs(
-                  f(t), sp.cos(wf.k * (x * sp.cos(th) + y * sp.sin(th)))) - wf.rate * Cs))
+    for i, (rate, coef) in enumerate(zip(wf.rates, wf.coefficients)):
+        C = sp.Integral(f(s) * coef * sp.exp(-rate * (t - s)), (s, -sp.oo, t))
+        dC = sp.simplify(sp.diff(C, t) + rate * C)
+        expected = coef * f(t)
+        if sp.simplify(dC - expected) != 0:
+            raise RuntimeError(f"the amplitude equation is not C' = c_w f(t) - alpha C: {dC}")
+        tr.record("differentiate", f"the amplitudes C_j, S_j of cos, sin(k e_j . x(t - sigma)) under the weight's "
+                  f"exponential {i + 1} of {len(wf.rates)}, by Leibniz's rule: C_j' + alpha C_j = c_w f(t)",
+                  sp.Eq(sp.Symbol("C_j'"), expected.subs(f(t), sp.cos(wf.k * (x * sp.cos(th) + y * sp.sin(th))))
+                        - rate * Cs))
     phase = wf.k * (x * sp.cos(th) + y * sp.sin(th))
     field = Cs * sp.cos(phase) + Ss * sp.sin(phase)
     force = sp.Matrix([sp.simplify(wf.c * sp.diff(field, v) / N) for v in (x, y)])
@@ -113,7 +132,8 @@ def modes_recipe(model) -> dict:
     """What to generate for the mode integrator (numerics.methods.modes), or a payload saying why it does not apply.
 
     local(x, y, v_x, v_y, *p) -> (a_x, a_y), the acceleration without the memory term (numpy); wave(*p) -> (k, c,
-    alpha, c_w). Payload: {"applies", "reason", "equation" (LaTeX of the mode force, with its steps)}."""
+    alpha_1..alpha_n, c_1..c_n) of the weight's n exponentials. Payload: {"applies", "reason", "terms" (n),
+    "latex", "steps" (the mode form's derivation)}."""
     wf = wave_form(model)
     if wf.k is None:
         return {"functions": [], "payload": {"applies": False, "reason": wf.reason}}
@@ -121,8 +141,8 @@ def modes_recipe(model) -> dict:
     pars = model.symbols
     np_ = ["numpy", "scipy"]
     fns = [(model.state + pars, list(model.acceleration), np_, True),
-           (pars, [wf.k, wf.c, wf.rate, wf.coefficient], "math", False)]
-    return {"functions": fns, "payload": {"applies": True, "reason": "", "latex": d.latex(),
+           (pars, [wf.k, wf.c, *wf.rates, *wf.coefficients], "math", False)]
+    return {"functions": fns, "payload": {"applies": True, "reason": "", "latex": d.latex(), "terms": len(wf.rates),
                                           "steps": d.render_steps()}}
 
 
