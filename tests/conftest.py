@@ -6,6 +6,11 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import pytest
+from threadpoolctl import threadpool_limits
+
+# and where a plugin imported numpy first, its loaded BLAS held to one thread all the same (the serial reference
+# of a sweep must round as the sweep's tasks do: numerics.methods.parallel)
+_ONE_THREAD = threadpool_limits(limits=1)
 
 HAS_PDFLATEX = shutil.which("pdflatex") is not None
 needs_pdflatex = pytest.mark.skipif(not HAS_PDFLATEX and not os.environ.get("CI"),

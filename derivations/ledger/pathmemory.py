@@ -43,7 +43,6 @@ BANDS = (0.01, 0.05)
 def _compute(_=None) -> dict:
     """Every path-memory run of the ledger and the figures (a module-level function: it runs in a second process)."""
     path = PM.calibrated_path(PATH_MEMORIES, check=True)
-    mp = branch_runs()
     p = PM.PathMemoryParameters.default(Me=TRANSIENT_MEMORY)
     orbs = PM.orbits(p)
     o = max((q for q in orbs if not q.stable), key=lambda q: q.rightmost.real, default=None)
@@ -53,7 +52,12 @@ def _compute(_=None) -> dict:
         t_end = min(8 * T, math.log(1e3) / max(o.rightmost.real, 1e-3 / T))
         traj = PM.integrate(p, PM.on_orbit(o, 1e-6), t_end, step=PM.default_step(p, T))
         tr = {"orbit": o, "t": traj.t, "r": traj.r, "measured": PM.measured_rate(traj, o), "step": traj.step}
-    return {"path": path, "map": mp, "transient": tr, "bath": bath_low_memory(), "high": high_memory_run()}
+    return {"path": path, "transient": tr, "bath": bath_low_memory(), "high": high_memory_run()}
+
+
+def _compute_branches(_=None) -> dict:
+    """The branch figures' runs (branch_runs), a job of their own: cold, they are the longest."""
+    return branch_runs()
 
 
 def _drop(vals: dict) -> "PM.PathMemoryParameters":
@@ -170,23 +174,28 @@ def high_memory_run() -> dict:
     return {**data, "cached": hit}
 
 
-_AHEAD = parallel.Ahead()
+_AHEAD, _AHEAD_BRANCHES = parallel.Ahead(), parallel.Ahead()
 
 
 def start_ahead() -> None:
-    """Start `_compute` beside this process (numerics.methods.parallel.Ahead); `runs()` collects it."""
+    """Start `_compute` and `_compute_branches` beside this process (numerics.methods.parallel.Ahead, two jobs:
+    the branches, cold, take longer than the rest); `runs()` collects them."""
     if runs.cache_info().currsize == 0:
         _AHEAD.start(_compute, None)
+        _AHEAD_BRANCHES.start(_compute_branches, None)
 
 
 def cancel_ahead() -> None:
     _AHEAD.cancel()
+    _AHEAD_BRANCHES.cancel()
 
 
 @lru_cache(maxsize=None)
 def runs() -> dict:
     got = _AHEAD.collect()
-    return got[0] if got else _compute()
+    out = got[0] if got else _compute()
+    got = _AHEAD_BRANCHES.collect()
+    return {**out, "map": got[0] if got else branch_runs()}
 
 
 def _at(path, Me):
