@@ -516,6 +516,12 @@ def affine_solver(cm, values: dict, vary: str, sense: int):
     return mms[0], P
 
 
+def _tangential_speed(mm: MemoryModel, R: float, V0: float) -> float:
+    """The speed V near V0 where the tangential balance at radius R vanishes (scipy's secant, to 1e-14 of V0)."""
+    from scipy.optimize import newton
+    return float(newton(lambda x: float(mm.scaled(R, x)[1]), V0, x1=V0 * (1 + 1e-4), tol=1e-14 * V0))
+
+
 def _branch_point(cm, values, vary, sense, R, V, P) -> dict:
     """The orbit (R, V) at vary = P with its stability, as a branch point."""
     from rayleigh_walker.numerics.methods.branches import kind
@@ -538,7 +544,6 @@ def radius_branches(cm, values: dict, vary: str, value_range: tuple, max_radius:
     [{"sense", "curve": [[R, V, P], ...], "points": [branch point, ...] ascending in R}], model units.
     Cost: one scan, then about points + 2 x bisections stability searches a branch (each a few tenths of a second
     to a second for the path memory at Me = 10 to 40)."""
-    from scipy.optimize import newton
     lo, hi = value_range
     r_max, speeds = search_ranges(cm, max_radius, values)
     out = []
@@ -550,8 +555,7 @@ def radius_branches(cm, values: dict, vary: str, value_range: tuple, max_radius:
                 continue
             a = np.array(br)
             # the scan's speeds polished on the tangential balance at each radius (it does not depend on vary)
-            Vp = np.array([newton(lambda x, R=R: float(mm.scaled(R, x)[1]), V, x1=V * (1 + 1e-4), tol=1e-14 * V)
-                           for R, V in a])
+            Vp = np.array([_tangential_speed(mm, R, V) for R, V in a])
             Ps = np.asarray(P(a[:, 0], Vp), float)
             full = np.column_stack([a[:, 0], Vp, Ps])
             # the runs of the branch within value_range, each a branch of its own
@@ -568,8 +572,7 @@ def radius_branches(cm, values: dict, vary: str, value_range: tuple, max_radius:
                 for p, q in zip(base, base[1:]):
                     for _ in range(bisections if p["kind"] != q["kind"] else 0):
                         R = (p["radius"] + q["radius"]) / 2
-                        V0 = (p["speed"] + q["speed"]) / 2
-                        V = newton(lambda x: float(mm.scaled(R, x)[1]), V0, x1=V0 * (1 + 1e-4), tol=1e-14 * V0)
+                        V = _tangential_speed(mm, R, (p["speed"] + q["speed"]) / 2)
                         mid = dict(_branch_point(cm, values, vary, sense, R, V, float(P(R, V))), sampled=False)
                         pts.append(mid)
                         p, q = (mid, q) if mid["kind"] == p["kind"] else (p, mid)

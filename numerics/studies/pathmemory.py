@@ -421,23 +421,8 @@ def branches(p: PathMemoryParameters, max_radius: float | None = None, per_wavel
     the circle is an orbit. Every orbit of any kappa lies on them."""
     r_max, speeds, n = _scan(p, max_radius, per_wavelength)
     Rs, rows = memory_model(p).scan(r_max, speeds, n)
-    # each open branch takes the nearest speed (in log) at the next radius, within a factor e^0.5
-    open_, done = [], []
-    for R, Vs in zip(Rs, rows):
-        nxt, used = [], set()
-        for br in open_:
-            cand = [(abs(math.log(V / br[-1][1])), j) for j, V in enumerate(Vs) if j not in used]
-            if cand and min(cand)[0] < 0.5:
-                j = min(cand)[1]
-                used.add(j)
-                br.append((R, Vs[j]))
-                nxt.append(br)
-            else:
-                done.append(br)
-        nxt += [[(R, V)] for j, V in enumerate(Vs) if j not in used]
-        open_ = nxt
     out = []
-    for br in done + open_:
+    for br in MO.join_in_radius(Rs, rows):
         a = np.array([(R, V / R) for R, V in br], float)
         out.append(np.column_stack([a, well_stiffness(a[:, 0], a[:, 1], p)]))
     return out
