@@ -347,7 +347,9 @@ def branches_parser(sub):
 
 TRAJECTORY_HELP = """A trajectory of a memory model, long enough for the statistics the experiments study.
 
-method modes (default): where the memory integrand is c grad J_0(k |x - x(t - sigma)|) (the path memory in any
+method auto (default): modes where the mode form applies, else history; meta.method says which ran, and
+meta.method_reason why.
+method modes: where the memory integrand is c grad J_0(k |x - x(t - sigma)|) (the path memory in any
 potential or frame), the wave field on N plane-wave directions with linear amplitude ODEs (derived:
 theory.steps.modes): an ODE of 4 + 2N states, whose cost per step does not grow with the memory, advanced by
 an adaptive, error-controlled integrator with dense output: --backend jax, diffrax's Dopri8 compiled by JAX
@@ -356,8 +358,9 @@ scipy's DOP853; auto (default) takes jax where installed. N is chosen so that th
 force is below 1e-12 of its scale for every past inside --max-radius (the bound is derived: Bessel functions
 of order 2N at k 2 R_max). A drop that leaves --max-radius stops the run with an error (exit 1): run again
 with a larger radius; N does not grow on its own.
-method history: the path-memory study's RK4 with the stored past (built-in path-memory, from an orbit), the
-independent reference; its cost grows with the memory.
+method history: any memory model (any integrand and weight): RK4 at a fixed step with the stored past
+(numerics.methods.history; order 4, no error control: the step resolves the memory time, the local rates and
+the orbit), from an orbit or a still start; the independent reference of modes. Its cost grows with the memory.
 
 starts: orbit:K, the K-th orbit of `analyze`'s list for these parameters (1-based: sense +1 first, then -1,
 each ascending in radius), at angle 0 with its exact past; still, a drop at --position and --velocity on a
@@ -385,7 +388,8 @@ def trajectory_parser(sub):
     t.add_argument("--kick", type=float, default=0.0, metavar="EPS", help="position at t = 0 times 1 + EPS (default 0)")
     t.add_argument("--max-radius", type=float, metavar="R",
                    help="the disc the drop must stay in, > 0 (default: the model's search radius)")
-    t.add_argument("--method", choices=("modes", "history"), default="modes", help="modes (default) or history")
+    t.add_argument("--method", choices=("auto", "modes", "history"), default="auto",
+                   help="auto (default: modes where the mode form applies, else history), modes or history")
     t.add_argument("--backend", choices=("auto", "scipy", "jax"), default="auto",
                    help="the mode ODE's integrator: scipy (DOP853), jax (diffrax Dopri8 compiled by JAX, the `fast` "
                         "extra) or auto (jax where installed; default)")

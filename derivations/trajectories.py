@@ -1,11 +1,13 @@
 """`trajectory` and `statistics`: long runs of a memory model and their statistics.
 
-trajectory: a memory model (built in or a file) from a start, by its mode form (numerics.methods.modes: an ODE of
-4 + 2N states, DOP853) where the integrand is c grad J_0(k |x - x_s|), else refused; `--method history` runs the
-path-memory study's history integrator (RK4 with the stored past; the built-in path memory only), the independent
-reference. The mode ODE runs on scipy's DOP853 or, where JAX and diffrax are installed (backend "auto" picks it),
-on diffrax's Dopri8 compiled by JAX. Starts: `orbit:K`, the K-th orbit of `analyze`'s list for these parameters (sense +1 first, then -1,
-each ascending in radius; 1-based) with its exact past; `still`, a drop at a position and velocity on a calm bath.
+trajectory: a memory model (built in or a file) from a start. Method `auto` (the default) takes the mode form
+(numerics.methods.modes: an ODE of 4 + 2N states) where the integrand is c grad J_0(k |x - x_s|), else the
+history integrator (numerics.methods.history: RK4 at a fixed step with the stored past, any integrand and weight),
+and says which ran and why (meta "method", "method_reason"); `modes` and `history` force one, the history
+integrator being the independent reference of the modes. The mode ODE runs on scipy's DOP853 or, where JAX and
+diffrax are installed (backend "auto" picks it), on diffrax's Dopri8 compiled by JAX. Starts: `orbit:K`, the
+K-th orbit of `analyze`'s list for these parameters (sense +1 first, then -1, each ascending in radius; 1-based)
+with its exact past; `still`, a drop at a position and velocity on a calm bath (no past).
 `kick` multiplies the position at t = 0 by 1 + kick (the past is kept).
 
 statistics: from trajectory files, the histograms of the radius and of the angular momentum per unit mass L =
@@ -57,7 +59,7 @@ def parse_start(text: str):
 
 
 def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.0), velocity=(0.0, 0.0),
-        kick: float = 0.0, max_radius: float | None = None, method: str = "modes", rtol: float = 1e-10,
+        kick: float = 0.0, max_radius: float | None = None, method: str = "auto", rtol: float = 1e-10,
         samples_per_second: float = 10.0, progress=None, backend: str = "auto",
         orbit: tuple | None = None) -> tuple[dict, dict]:
     """(arrays {t, x, y, vx, vy}, meta) of one trajectory (see the module docstring); model units. orbit: the
@@ -82,20 +84,26 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
     kind, k = parse_start(start)
     meta = {"model": cm.name, "parameters": values, "units": cm.units, "start": start, "kick": kick,
             "t_max": t_max, "toolkit_version": toolkit_version()}
+    if method not in ("auto", "modes", "history"):
+        raise ParameterError(f"method={method!r}: allowed: auto, modes, history")
+    modes_info = cm.wave_modes()
+    if method == "auto":
+        method = "modes" if modes_info["applies"] else "history"
+        meta["method_reason"] = ("the integrand is c grad J_0(k |x - x_s|): the mode form applies" if
+                                 modes_info["applies"] else f"no mode form ({modes_info['reason']})")
+    if kind == "orbit":
+        sense, radius, speed = orbit if orbit else start_orbit(cm, values, k, r_max)
+        meta["orbit"] = {"sense": sense, "radius": radius, "speed": speed}
+    else:
+        pos = tuple(finite_real("position", v) for v in position)
+        vel = tuple(finite_real("velocity", v) for v in velocity)
+        if math.hypot(*pos) >= r_max:
+            raise ParameterError(f"position={pos}: at radius {math.hypot(*pos):.6g}; allowed: inside max-radius "
+                                 f"{r_max:.6g}")
     if method == "modes":
         from rayleigh_walker.numerics.methods.modes import ModeSystem
         ms = ModeSystem(cm, values, r_max)
-        if kind == "orbit":
-            sense, radius, speed = orbit if orbit else start_orbit(cm, values, k, r_max)
-            s0 = ms.on_orbit(radius, speed, sense)
-            meta["orbit"] = {"sense": sense, "radius": radius, "speed": speed}
-        else:
-            pos = tuple(finite_real("position", v) for v in position)
-            vel = tuple(finite_real("velocity", v) for v in velocity)
-            if math.hypot(*pos) >= r_max:
-                raise ParameterError(f"position={pos}: at radius {math.hypot(*pos):.6g}; allowed: inside max-radius "
-                                     f"{r_max:.6g}")
-            s0 = ms.still(pos, vel)
+        s0 = ms.on_orbit(radius, speed, sense) if kind == "orbit" else ms.still(pos, vel)
         s0[:2] *= 1 + kick
         if math.hypot(s0[0], s0[1]) >= r_max:
             raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
@@ -106,42 +114,46 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
         meta |= tr.meta | {"memory_time": 1 / ms.alpha}
         t, st = tr.t, tr.states
         extra = {"amplitude_t": tr.amplitude_t, "amplitudes": tr.amplitudes}
-    elif method == "history":
-        t, st, info = _history(cm, values, k if kind == "orbit" else None, kick, t_max, n, r_max)
+    else:
+        start_state = None if kind == "orbit" else (*pos, *vel)
+        t, st, info = _history(cm, values, (sense, radius, speed) if kind == "orbit" else None, start_state, kick,
+                               t_max, n, r_max, progress)
         meta |= info
         extra = {}
-    else:
-        raise ParameterError(f"method={method!r}: allowed: modes, history")
     arrays = {"t": t, "x": st[0], "y": st[1], "vx": st[2], "vy": st[3], **extra}
     return arrays, meta
 
 
-def _history(cm, values, k, kick, t_max, n, r_max):
-    """The path-memory study's history integrator (RK4, the stored past), the reference: the built-in path memory
-    (its parameters) from an orbit's past only."""
-    import time
-    from rayleigh_walker.numerics.studies import pathmemory as PM
-    from rayleigh_walker.theory.compiled import builtin
-    if cm.key != builtin("path-memory").key:
-        raise ParameterError(f"method=history: model {cm.name!r}; allowed: the built-in path-memory (the history "
-                             "integrator is that study's), else --method modes")
-    if k is None:
-        raise ParameterError("method=history: the integrator needs a past; allowed: --start orbit:K")
-    o = _start_orbit(cm, values, k, r_max)
-    if o.sense != 1:
-        raise ParameterError(f"start=orbit:{k}: a clockwise orbit; allowed with method=history: a counter-clockwise "
-                             "one (the study's history is counter-clockwise)")
-    p = PM.PathMemoryParameters(**{name: values[name] for name in PM.NAMES})
-    orbit = PM.Orbit(o.radius, o.orbital_frequency, o.speed)
-    T = 2 * math.pi / o.orbital_frequency
-    clock = time.perf_counter()
-    tr = PM.integrate(p, PM.on_orbit(orbit, kick), t_max, step=PM.default_step(p, T))
-    seconds = time.perf_counter() - clock
+def _history(cm, values, orbit, start, kick, t_max, n, r_max, progress):
+    """The history integrator (numerics.methods.history: RK4 at a fixed step with the stored past) of any memory
+    model, from an orbit's circle (its exact past) or from a drop put down on a calm bath; sampled from the step
+    grid by scipy's CubicHermiteSpline (positions, with the velocities) and CubicSpline (velocities)."""
+    from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
+    from rayleigh_walker.numerics.methods import history as H
+    hs = H.HistorySystem(cm, values, r_max)
+    if orbit is not None:
+        sense, radius, speed = orbit
+        past = H.circle_history(radius, speed, sense, kick)
+        s0 = past(np.array([0.0]))[:, 0]
+        period = 2 * math.pi * radius / speed
+        h = H.default_step(hs, s0, period)
+        tr = H.integrate(hs, t_max, h, history=past, max_radius=r_max, progress=progress)
+    else:
+        s0 = np.array(start, float)
+        s0[:2] *= 1 + kick
+        if math.hypot(s0[0], s0[1]) >= r_max:
+            raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
+        h = H.default_step(hs, s0)
+        tr = H.integrate(hs, t_max, h, start=s0, max_radius=r_max, progress=progress)
     t = np.linspace(0.0, t_max, n + 1)
-    st = np.array([np.interp(t, tr.t, tr.states[i]) for i in range(4)])
-    return t, st, {"method": "history", "step": tr.step, "integration_seconds": seconds, "memory_time": p.T_M,
-                   "orbit": {"sense": o.sense, "radius": o.radius, "speed": o.speed},
-                   "note": "RK4 at a fixed step with the stored past; sampled by linear interpolation of the step grid"}
+    st = np.array([CubicHermiteSpline(tr.t, tr.states[i], tr.states[i + 2])(t) for i in (0, 1)] +
+                  [CubicSpline(tr.t, tr.states[i])(t) for i in (2, 3)])
+    return t, st, {"method": "history", "integrator": "RK4 at a fixed step with the stored past", "step": h,
+                   "memory_cut": tr.cut, "weight_beyond_cut": tr.weight_beyond_cut,
+                   "integration_seconds": tr.seconds, "memory_time": tr.cut / H.TAIL,
+                   "note": "no error control: the step resolves the memory time, the local rates and the orbit; "
+                           "sampled from the step grid by cubic Hermite (positions) and cubic spline (velocities) interpolation"}
 
 
 def write_npz(path: str, arrays: dict, meta: dict) -> None:
@@ -249,7 +261,7 @@ def ensemble(model: tuple, given: dict, options: dict, kicks, out: str, executor
     from rayleigh_walker.theory import compiled
     paths = ensemble_paths(out, len(kicks))
     kind, k = parse_start(options.get("start", "orbit:1"))
-    if kind == "orbit" and options.get("method", "modes") == "modes":
+    if kind == "orbit":
         # the start's orbit found once, here, for every run (its search costs more than a short run)
         cm = compiled.builtin(model[1]) if model[0] == "builtin" else compiled.from_file(model[1])
         values = cm.values(**given)

@@ -3,6 +3,7 @@ bit, and a worker killed mid-sweep costs its tasks a retry. Dask is the optional
 `rayleigh-walker[distributed]`; `make test` installs it, and under CI its absence is a failure, not a skip."""
 import os
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -49,6 +50,39 @@ def test_a_dask_worker_that_dies_mid_sweep_costs_a_retry(cluster, tmp_path):
     assert got == want
 
 
+
+def _die_once_then_trajectory(args):
+    """Kill the worker running it the first time any process runs it with this marker; then one ensemble task."""
+    from rayleigh_walker.derivations import trajectories as TR
+    marker, item = args
+    try:
+        fd = os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    except FileExistsError:
+        return TR._ensemble_task(item)
+    os.close(fd)
+    time.sleep(0.2)
+    os._exit(17)
+
+
+@pytest.mark.slow
+def test_a_dask_worker_that_dies_mid_ensemble_costs_a_retry_and_the_files_equal_serial_ones(cluster, tmp_path):
+    """Ensemble tasks of `trajectory` (each writes its own file) on the cluster, one worker killed: the same
+    metas and the same arrays as the serial ensemble."""
+    from rayleigh_walker.derivations import trajectories as TR
+    model, given = ("builtin", "path-memory"), {"Me": 20.0}
+    options = {"t_max": 2.0, "start": "orbit:1", "backend": "scipy"}
+    serial = TR.ensemble(model, given, options, [0.0, 0.01, 0.02], str(tmp_path / "s.npz"), executor=None)
+    opts = {**options, "orbit": tuple(serial[0]["orbit"][k] for k in ("sense", "radius", "speed"))}
+    marker = str(tmp_path / "died")
+    items = [(marker, (model, given, {**opts, "kick": m["kick"]}, str(tmp_path / f"d_{i}.npz")))
+             for i, m in enumerate(serial)]
+    got = parallel.map_tasks(_die_once_then_trajectory, items, cluster.get_executor())
+    assert os.path.exists(marker), "no worker died: the test did not test anything"
+    for a, b in zip(serial, got):
+        fa, fb = TR.read_npz(a["file"]), TR.read_npz(b["file"])
+        for key in ("t", "x", "y", "vx", "vy", "amplitudes"):
+            assert np.array_equal(fa[0][key], fb[0][key]), key
+        assert fa[1]["kick"] == fb[1]["kick"] and fa[1]["directions"] == fb[1]["directions"]
 
 
 @pytest.mark.slow

@@ -136,10 +136,80 @@ def test_trajectory_bad_input_is_one_line_exit_2_and_writes_nothing(argv, what, 
     assert list(tmp_path.iterdir()) == []
 
 
-def test_history_method_is_refused_for_another_model(tmp_path):
-    res = _cli("trajectory", "--model", "path-memory-rotating", "--t-max", "1", "--method", "history",
-               "--out", str(tmp_path / "c.npz"))
-    assert res.returncode == 2 and "method=history" in res.stderr and not list(tmp_path.iterdir())
+def test_the_history_integrator_holds_a_clockwise_orbit_on_the_rotating_bath_as_the_modes_do():
+    """Any memory model runs on the history integrator: the clockwise orbit of the rotating bath at Me = 10
+    (Coriolis force, sense -1) from its exact past, both methods over one period, against each other."""
+    from rayleigh_walker.derivations import trajectories as TR
+    cm = builtin("path-memory-rotating")
+    vals = cm.values(Me=10.0)
+    orbit = TR.start_orbit(cm, vals, 1, cm.search_at(vals)["radius"][1])
+    runs = {m: TR.run(cm, {"Me": 10.0}, 1.5, start="orbit:1", method=m, samples_per_second=40, backend="scipy",
+                      orbit=orbit) for m in ("modes", "history")}
+    (a, ma), (b, mb) = runs["modes"], runs["history"]
+    R = ma["orbit"]["radius"]
+    assert ma["orbit"]["sense"] == -1 and mb["method"] == "history" and mb["step"] > 0
+    assert np.max(np.abs(np.hypot(b["x"], b["y"]) / R - 1)) < 1e-5
+    assert max(np.max(np.abs(a[k] - b[k])) for k in ("x", "y")) < 1e-5 * R
+
+
+def test_the_history_integrator_from_a_still_start_converges_to_the_modes_at_fourth_order():
+    """A drop put down on a calm bath (no past: the memory integral runs over the lags it has lived, by Simpson
+    closed by the 3/8 rule) against the mode ODE from zero amplitudes (DOP853 at rtol 1e-12), at h and h/2."""
+    from rayleigh_walker.numerics.methods import history as H
+    cm = builtin("path-memory")
+    vals = cm.values(Me=10.0, kappa=4e-6)
+    start = (0.001, 0.0, 0.005, 0.0)
+    ms = ModeSystem(cm, vals, 0.03)
+    ref = ms.run(ms.still(start[:2], start[2:]), 2.0, rtol=1e-12, samples=160)
+    hs = H.HistorySystem(cm, vals, 0.03)
+    errors = []
+    for f in (1, 2):
+        tr = H.integrate(hs, 2.0, 0.0125 / f, start=start)
+        errors.append(np.max(np.abs(tr.states[:, ::f] - ref.states)[2]))
+    assert errors[1] < errors[0] / 10 and errors[0] < 1e-4 * np.max(np.abs(ref.states[2]))
+
+
+DAMPED = """import sympy as sp
+from rayleigh_walker import PlanarModel
+
+x, y, vx, vy, xs, ys, s = sp.symbols("x y v_x v_y x_s y_s sigma", real=True)
+A, D, kappa, tau, ell = sp.symbols("A D kappa tau ell", positive=True)
+d = sp.sqrt((x - xs) ** 2 + (y - ys) ** 2)
+MODEL = PlanarModel(
+    name="damped-j1", position=(x, y), velocity=(vx, vy),
+    acceleration=(-D * vx - kappa * x, -D * vy - kappa * y),
+    parameters={A: 3.0, D: 1.0, kappa: 0.05, tau: 2.0, ell: 5.0},
+    memory=tuple(A * sp.besselj(1, d) * sp.exp(-d / ell) * (c - cs) / d for c, cs in ((x, xs), (y, ys))),
+    lagged=(xs, ys), lag=s, weight=sp.exp(-s / tau) / tau,
+    search={"radius": (0, 12), "speed": (0, 3)},
+)
+"""
+
+
+@pytest.mark.slow
+def test_a_kernel_without_a_mode_form_runs_on_the_history_integrator_at_the_rate_of_its_root(tmp_path):
+    """A spatially damped J_1 kernel (no mode form): `trajectory` picks the history integrator and says why; its
+    kicked orbit decays at the rate of the rightmost characteristic root of analyze (3%)."""
+    from types import SimpleNamespace
+    (tmp_path / "damped.py").write_text(DAMPED)
+    out = tmp_path / "d.npz"
+    an = _cli("analyze", "--model-file", str(tmp_path / "damped.py"), "--json")
+    assert an.returncode == 0, an.stderr
+    o = json.loads(an.stdout)["orbits"][0]
+    lam = o["rightmost_root"]["re"]
+    assert lam < 0
+    T = 2 * math.pi / o["orbital_frequency"]
+    res = _cli("trajectory", "--model-file", str(tmp_path / "damped.py"), "--t-max", f"{6 / abs(lam):.6g}",
+               "--kick", "1e-4", "--samples-per-second", "10", "--out", str(out), "--json", "--quiet")
+    assert res.returncode == 0, res.stderr
+    meta = json.loads(res.stdout)
+    assert meta["method"] == "history" and "no mode form" in meta["method_reason"]
+    assert meta["orbit"]["radius"] == pytest.approx(o["radius"], rel=1e-12)
+    with np.load(out) as f:
+        traj = SimpleNamespace(t=f["t"], r=np.hypot(f["x"], f["y"]))
+    rate, _ = PM.measured_rate(traj, SimpleNamespace(radius=o["radius"], orbital_frequency=o["orbital_frequency"]))
+    assert rate == pytest.approx(lam, rel=0.03)
+    assert T > 0
 
 
 @pytest.mark.slow

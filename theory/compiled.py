@@ -335,6 +335,20 @@ class CompiledModel:
             out["local"], out["wave"] = rec["functions"]
         return out
 
+    def history_terms(self) -> list:
+        """[local (x, y, v_x, v_y, *p) -> (a_x, a_y), integrand (x, y, v_x, v_y, x_s, y_s, sigma, *p) -> (b_x, b_y),
+        weight (sigma, *p) -> w] of a memory model, for the history integrator (numerics.methods.history): any
+        integrand and weight."""
+        def build():
+            m = self.model()
+            if not m.has_memory:
+                raise ModelError(f"model {m.name!r} has no memory term")
+            np_ = ["numpy", "scipy"]
+            return {"functions": [(m.state + m.symbols, list(m.acceleration), np_, True),
+                                  (m.state + tuple(m.lagged) + (m.lag,) + m.symbols, list(m.memory), np_, True),
+                                  ((m.lag,) + m.symbols, m.weight, np_, False)]}
+        return self.recipe("history", build=build)["functions"]
+
     def wave_modes_jax(self):
         """(x, y, v_x, v_y, *p) -> (a_x, a_y) for jax.numpy (theory.steps.modes.jax_local_recipe); needs JAX."""
         def build():

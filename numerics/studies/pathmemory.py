@@ -270,23 +270,6 @@ def stability_of(o: Orbit, p: PathMemoryParameters) -> Orbit:
 
 # --- the integro-differential equation in time ----------------------------------------------------
 
-@dataclass(frozen=True)
-class Trajectory:
-    """t [s], states (4, n) = (x, y, v_x, v_y) [m, m/s] on the step grid; the step, the memory cut and its
-    bound on the dropped tail of the memory force [N/kg]."""
-
-    t: np.ndarray
-    states: np.ndarray
-    step: float
-    cut: float
-    tail_bound: float
-    history_quadrature: str = "composite Simpson on the step grid (order 4), 2-point Gauss on the last partial step"
-
-    @property
-    def r(self) -> np.ndarray:
-        return np.hypot(self.states[0], self.states[1])
-
-
 def default_step(p: PathMemoryParameters, period: float | None = None) -> float:
     """h = min(T_M/20, m/(4 D), period/200): resolves the memory time, the drag time m/D (RK4 is stable for
     h D/m < 2.78) and the orbit."""
@@ -295,85 +278,24 @@ def default_step(p: PathMemoryParameters, period: float | None = None) -> float:
 
 
 def integrate(p: PathMemoryParameters, history, t_max: float, step: float | None = None, tail: float = TAIL,
-              every: int = 1) -> Trajectory:
+              every: int = 1):
     """x'' = -(D v + kappa x)/m + integral_0^oo b(x(t) - x(t - sigma)) e^{-sigma/T_M} d sigma from t = 0 to t_max,
-    after the history `history(t) -> (x, y, v_x, v_y)` (t <= 0, vectorised over t).
+    after the history `history(t) -> (x, y, v_x, v_y)` (t <= 0, vectorised over t): the history integrator of any
+    memory model (numerics.methods.history: RK4 at a fixed step with the stored past, order 4) on the built-in
+    model at the drop's values, the lag integral cut at tail T_M. The dropped part of the memory force is at most
+    e^{-tail} T_M max|b| (max|J_1| = 0.582), returned as `tail_bound` of the HistoryTrajectory [SI: t in s,
+    states (x, y, v_x, v_y) in m and m/s]. `every`: keep every n-th step.
 
-    Classical RK4 at a fixed step h on the memory force, whose lag integral is cut at tail T_M: the dropped
-    part is at most e^{-tail} T_M max|b| (max|J_1| = 0.582), returned as `tail_bound`. The history quadrature is
-    of order 4 (see Trajectory), so the scheme is of order 4 in h. `every`: keep every n-th step.
-
-    Why hand-written: scipy's solve_ivp integrates ODEs; here the right-hand side needs the whole past path (a
-    distributed delay with a nonlinear kernel), and scipy has no solver for integro-differential equations. For
-    this kernel the memory integral does reduce to linear ODEs of plane-wave amplitudes (theory.steps.modes,
+    For this kernel the memory integral also reduces to linear ODEs of plane-wave amplitudes (theory.steps.modes,
     numerics.methods.modes: adaptive DOP853, a cost independent of the memory); this integrator needs no such
     reduction and stays as the independent reference."""
+    from rayleigh_walker.numerics.methods import history as H
     h = default_step(p) if step is None else finite_real("step", step, positive=True, unit="s")
     t_max = finite_real("t_max", t_max, positive=True, unit="s")
-    T_M = p.T_M
-    N = int(math.ceil(tail * T_M / h))
-    N += N % 2                                       # Simpson needs an even number of intervals
-    n_steps = int(math.ceil(t_max / h))
-    kernel = _fn()["memory"]
-    vals = p.values()
-    th = -h * np.arange(N + 1)[::-1]                 # history grid t = -N h ... 0
-    hist = np.asarray(history(th), float)
-    X = np.empty((N + 1 + n_steps, 2))
-    Vv = np.empty_like(X)
-    X[:N + 1], Vv[:N + 1] = hist[:2].T, hist[2:].T
-    simpson = np.ones(N + 1)
-    simpson[1:-1:2], simpson[2:-1:2] = 4.0, 2.0
-    simpson *= h / 3
-    jj = np.arange(N + 1)
-    g2 = np.array([0.5 - 0.5 / math.sqrt(3), 0.5 + 0.5 / math.sqrt(3)])
-
-    def memory(n, c, xs, vs):
-        """The memory force at t_n + c h for the stage position xs (and velocity vs)."""
-        sig = c * h + jj * h
-        past = X[n - jj]
-        d = xs[None, :] - past
-        rho = np.hypot(d[:, 0], d[:, 1])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            bx, by = kernel(d[:, 0], d[:, 1], *vals)
-        ok = rho > 1e-300                                # b(0) = 0: the removable singularity at d = 0
-        w = simpson * np.exp(-sig / T_M) * ok
-        F = np.array([np.sum(w * np.where(ok, bx, 0.0)), np.sum(w * np.where(ok, by, 0.0))])
-        if c > 0:                                        # the lags (0, c h): between t_n and the stage
-            x0, v0 = X[n], Vv[n]
-            tau = c * h
-            for gs in g2:
-                s = tau * (1 - gs)                       # time after t_n of the point a lag tau*gs ago
-                q = s / tau
-                h00, h10, h01, h11 = 2 * q**3 - 3 * q**2 + 1, q**3 - 2 * q**2 + q, -2 * q**3 + 3 * q**2, q**3 - q**2
-                xp = h00 * x0 + h10 * tau * v0 + h01 * xs + h11 * tau * vs
-                dd = xs - xp
-                if np.hypot(*dd) > 1e-300:
-                    b = kernel(np.array([dd[0]]), np.array([dd[1]]), *vals)
-                    F += 0.5 * tau * math.exp(-tau * gs / T_M) * np.array([float(b[0][0]), float(b[1][0])])
-        return F
-
-    def accel(x, v, F):
-        return -(p.D * v + p.kappa * x) / p.m + F
-
-    for k in range(n_steps):
-        n = N + k
-        x0, v0 = X[n], Vv[n]
-        a1 = accel(x0, v0, memory(n, 0.0, x0, v0))
-        x2, v2 = x0 + h / 2 * v0, v0 + h / 2 * a1
-        a2 = accel(x2, v2, memory(n, 0.5, x2, v2))
-        x3, v3 = x0 + h / 2 * v2, v0 + h / 2 * a2
-        a3 = accel(x3, v3, memory(n, 0.5, x3, v3))
-        x4, v4 = x0 + h * v3, v0 + h * a3
-        a4 = accel(x4, v4, memory(n, 1.0, x4, v4))
-        X[n + 1] = x0 + h / 6 * (v0 + 2 * v2 + 2 * v3 + v4)
-        Vv[n + 1] = v0 + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
-        if not (np.all(np.isfinite(X[n + 1])) and np.all(np.isfinite(Vv[n + 1]))):
-            raise RuntimeError(f"the integration diverged at t = {(k + 1) * h:.6g} s (step {h:.3g} s)")
-    sel = slice(N, None, every)
-    t = h * np.arange(n_steps + 1)[::every]
-    states = np.vstack([X[sel].T, Vv[sel].T])
-    bound = math.exp(-tail) * T_M * 0.5819 * p.g * p.A * p.k_F / p.T_F
-    return Trajectory(t, states, h, tail * T_M, bound)
+    hs = H.HistorySystem(_compiled(), p.as_dict(), 3 * p.lambda_F, tail)
+    tr = H.integrate(hs, t_max, h, history=history, every=every)
+    bound = math.exp(-tail) * p.T_M * 0.5819 * p.g * p.A * p.k_F / p.T_F
+    return replace(tr, tail_bound=bound)
 
 
 def on_orbit(o: Orbit, radial_kick: float = 0.0):
@@ -394,7 +316,7 @@ def on_orbit(o: Orbit, radial_kick: float = 0.0):
     return history
 
 
-def measured_rate(traj: Trajectory, o: Orbit, skip_periods: float = 1.0):
+def measured_rate(traj, o: Orbit, skip_periods: float = 1.0):
     """The dominant exponent of r(t) - R after `skip_periods` orbital periods, by the matrix pencil
     (numerics.methods.spectral): (rate = Re lambda [1/s], |Im lambda| [rad/s]) of the fastest-growing (or slowest-
     decaying) tone among those with at least 1% of the largest amplitude. A constant offset (the
