@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 OUT ?= report
 
-.PHONY: reproduce test benchmark clean
+.PHONY: reproduce test docs benchmark clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -18,8 +18,22 @@ $(VENV)/.installed-test: $(VENV)/.installed pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test,distributed,fast]'
 	touch $@
 
+$(VENV)/.installed-docs: $(VENV)/.installed pyproject.toml
+	$(BIN)/python -m pip install --quiet -e '.[docs,distributed,fast]'
+	touch $@
+
 reproduce: $(VENV)/.installed
 	$(BIN)/rayleigh-walker reproduce --out $(OUT)
+
+# the site's ledger and findings pages are generated from the report: written first where it is missing
+$(OUT)/report.json: | $(VENV)/.installed
+	$(BIN)/rayleigh-walker reproduce --out $(OUT)
+
+# the documentation site, offline, warnings as errors, every tutorial executed; then every internal link checked
+docs: $(VENV)/.installed-docs $(OUT)/report.json
+	rm -rf docs/_build
+	RAYLEIGH_WALKER_REPORT=$(abspath $(OUT))/report.json $(BIN)/python -m sphinx -b html -W --keep-going -E docs docs/_build/html
+	$(BIN)/linkchecker --config docs/linkcheckerrc docs/_build/html/index.html
 
 test: $(VENV)/.installed-test
 	$(BIN)/python -m pytest
@@ -37,4 +51,4 @@ benchmark: $(VENV)/.installed-test
 	$(BIN)/python benchmarks/bench_trajectory.py
 
 clean:
-	rm -rf $(VENV) $(OUT) build *.egg-info
+	rm -rf $(VENV) $(OUT) build *.egg-info docs/_build docs/generated docs/tutorials docs/jupyter_execute

@@ -20,10 +20,14 @@ needs_pdflatex = pytest.mark.skipif(not HAS_PDFLATEX and not os.environ.get("CI"
 @pytest.fixture(scope="session")
 def report_dir(tmp_path_factory):
     """One full `reproduce` run (a subprocess, as a user runs it), shared by the report, verdict and
-    findings tests. Returns (folder, completed process)."""
+    findings tests. Returns (folder, completed process). Into a temporary folder, or where
+    RAYLEIGH_WALKER_TEST_REPORT_OUT names one that does not exist yet (CI: report/, which `make docs` then builds
+    the site from instead of running reproduce again)."""
     import subprocess
     import sys
-    out = tmp_path_factory.mktemp("report") / "rep"
+    from pathlib import Path
+    given = os.environ.get("RAYLEIGH_WALKER_TEST_REPORT_OUT")
+    out = Path(given).resolve() if given and not Path(given).exists() else tmp_path_factory.mktemp("report") / "rep"
     res = subprocess.run([sys.executable, "-m", "rayleigh_walker.derivations.cli", "reproduce", "--out", str(out),
                           "--quiet"], capture_output=True, text=True, timeout=1200)
     return out, res

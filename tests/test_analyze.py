@@ -160,7 +160,7 @@ def test_every_builtin_model_analyses_at_its_defaults():
 
 
 def test_the_example_notebook_runs(tmp_path):
-    res = subprocess.run([sys.executable, str(EXAMPLES / "analyze_a_model.py")], capture_output=True, text=True,
+    res = subprocess.run([sys.executable, str(EXAMPLES / "tutorial_2_your_model.py")], capture_output=True, text=True,
                          timeout=600, cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     assert "anharmonic-rayleigh" in res.stdout

@@ -32,6 +32,10 @@ class Step:
         if self.kind not in STEP_KINDS:
             raise ValueError(f"step kind {self.kind!r} is not one of {STEP_KINDS}")
 
+    def latex(self) -> str:
+        """LaTeX of the step's expression in the paper's notation (the documentation's derivations page)."""
+        return sp.latex(self.expr, symbol_names=LATEX_NAMES)
+
 
 @dataclass(frozen=True)
 class Comparison:
@@ -41,6 +45,10 @@ class Comparison:
     agrees: bool
     detail: str
     relation: str = ""      # a substitution that maps the derived form onto the printed one, if found
+
+    def latex(self) -> str:
+        """LaTeX of the paper's printed form."""
+        return sp.latex(self.paper_form, symbol_names=LATEX_NAMES)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,89 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown]
+# # Tutorial 3: the path-memory model
+#
+# The paper's Rayleigh oscillator is a reduction. The model it cites, Oza, Rosales & Bush (JFM 2013), keeps the
+# whole path of the drop: the wave field is a sum of Bessel waves laid down at every past bounce, fading over the
+# memory time T_M = T_F Me,
+#
+# $$ m \ddot{\mathbf x} + D \dot{\mathbf x} = -m g \nabla h - \kappa \mathbf x, \qquad
+#    h = \frac{A}{T_F} \int_0^\infty J_0(k_F |\mathbf x(t) - \mathbf x(t - \sigma)|) e^{-\sigma/T_M} d\sigma .$$
+#
+# The toolkit has it built in (`path-memory`, SI units: m, s, kg), derived by SymPy: the force is SymPy's
+# gradient of h. This tutorial goes from free walking to quantised orbits, their stability, and branches of
+# orbits on a rotating bath.
+
+# %%
+from rayleigh_walker.numerics.studies import pathmemory as PM
+
+for Me in (3.0, 10.0, 20.0, 40.0):
+    p = PM.PathMemoryParameters.default(Me=Me)
+    print(f"Me = {Me:4g}: walks: {p.walking!s:5}  free speed u_0 = {1e3 * p.free_speed:6.3f} mm/s  "
+          f"(walking threshold Me_W = {p.Me_W:.3f}; lambda_F = {1e3 * p.lambda_F:.2f} mm)")
+
+# %% [markdown]
+# ## Quantised orbits and their stability
+#
+# In the harmonic well, `analyze` finds every circular orbit up to 3 lambda_F from the balances' memory
+# integrals, reduced exactly to one period, and the stability of each from the zeros of its characteristic
+# function, counted by the argument principle. At high memory there are several orbits, near the zeros of the
+# Bessel functions: the quantised orbits of the experiments. Here at Me = 40 (counter-clockwise; the
+# clockwise orbits are their mirror images). For this drop in this well every one of them is unstable, through a
+# real root or a complex pair (a wobble): the chaotic walks of tutorial 4 wander between them.
+
+# %%
+from rayleigh_walker import analyze, models
+
+result = analyze(models.get("path-memory"), Me=40.0)
+lam_F = PM.PathMemoryParameters.default(Me=40.0).lambda_F
+for o in result.as_json()["orbits"]:
+    if o["sense"] != 1:
+        continue
+    root = o["rightmost_root"]
+    print(f"R/lambda_F = {o['radius'] / lam_F:.4f}  speed {1e3 * o['speed']:.3f} mm/s  stable: {o['stable']!s:5}  "
+          f"rightmost root {root['re']:+.4f} {root['im']:+.4f}i  1/s")
+
+# %% [markdown]
+# ## Branches of orbits on a rotating bath
+#
+# On a bath rotating at Omega_b (the orbital-quantisation experiments of Fort et al. 2010), the Coriolis force
+# takes the place of the well: `path-memory-rotating`, in the bath's frame. `radius_branches` follows every
+# branch of orbits in the radius, with Omega_b from the radial balance, and samples the stability along each
+# (stable solid, unstable dashed, wobbling dotted). Here at Me = 20, with few samples to keep it short.
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+from rayleigh_walker.numerics.methods import memory_orbits as MO
+from rayleigh_walker.theory.compiled import builtin
+
+cm = builtin("path-memory-rotating")
+values = cm.values(Me=20.0)
+p = PM.PathMemoryParameters.default(Me=20.0)
+span = (0.25 * p.free_speed / (2 * p.lambda_F), 2.5 * p.free_speed / (2 * p.lambda_F))
+branches = MO.radius_branches(cm, values, "Omega_b", span, points=5, bisections=1)
+style = {"stable": "-", "unstable": "--", "oscillatory": ":"}
+fig, ax = plt.subplots(figsize=(6.5, 4.5))
+for b in branches:
+    curve = np.array(b["curve"], float)
+    colour = "C0" if b["sense"] == -1 else "C1"
+    ax.plot(2 * curve[:, 2] * p.lambda_F / p.free_speed, curve[:, 0] / p.lambda_F, color=colour, alpha=0.25)
+    for q in b["points"]:
+        ax.plot(2 * q["value"] * p.lambda_F / p.free_speed, q["radius"] / p.lambda_F, "o" if q["kind"] == "stable"
+                else "x", color=colour)
+ax.plot([], [], "o", color="k", label="stable sample")
+ax.plot([], [], "x", color="k", label="unstable sample")
+ax.set_xlabel(r"$2\Omega_b \lambda_F / u_0$")
+ax.set_ylabel(r"$R / \lambda_F$")
+ax.set_title("path-memory-rotating, Me = 20: sense -1 blue, +1 orange")
+ax.legend()
+plt.show()
+print(len(branches), "branches;", sum(len(b["points"]) for b in branches), "stability samples")
