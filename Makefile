@@ -33,7 +33,7 @@ $(OUT)/report.json: | $(VENV)/.installed
 docs: $(VENV)/.installed-docs $(OUT)/report.json
 	rm -rf docs/_build
 	RAYLEIGH_WALKER_REPORT=$(abspath $(OUT))/report.json $(BIN)/python -m sphinx -b html -W --keep-going -E docs docs/_build/html
-	$(BIN)/linkchecker --config docs/linkcheckerrc docs/_build/html/index.html
+	$(BIN)/python docs/_ext/check_links.py docs/_build/html
 
 test: $(VENV)/.installed-test
 	$(BIN)/python -m pytest

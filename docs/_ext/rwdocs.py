@@ -8,6 +8,8 @@
   functions (derivations.report.write) from report.json, and its figures.
 - generated/cli.md: every command's --help from the CLI's parser.
 - autodoc-process-docstring: the docstrings rendered as the plain text they are (plain_docstring).
+- env-check-consistency: every public function and class of the three layers is in the API reference
+  (check_api_coverage; a missing one fails the build under -W).
 """
 from __future__ import annotations
 
@@ -152,7 +154,46 @@ def generate(app) -> None:
     (gen / "cli.md").write_text(cli_page())
 
 
+PACKAGES = ("rayleigh_walker.theory", "rayleigh_walker.numerics", "rayleigh_walker.derivations")
+
+
+def public_names() -> list[str]:
+    """Every public function and class of every public module of the three layers (defined there, not imported;
+    within a module's __all__ where it declares one)."""
+    import importlib
+    import inspect
+    import pkgutil
+    out = []
+    for pkg_name in PACKAGES:
+        pkg = importlib.import_module(pkg_name)
+        mods = [pkg_name] + [m.name for m in pkgutil.walk_packages(pkg.__path__, pkg_name + ".")]
+        for name in mods:
+            if any(part.startswith("_") for part in name.split(".")):
+                continue
+            mod = importlib.import_module(name)
+            declared = getattr(mod, "__all__", None)
+            for attr, value in vars(mod).items():
+                if attr.startswith("_") or not (inspect.isfunction(value) or inspect.isclass(value)):
+                    continue
+                if declared is not None and attr not in declared:
+                    continue
+                if getattr(value, "__module__", None) == name:
+                    out.append(f"{name}.{attr}")
+    return out
+
+
+def check_api_coverage(app, env) -> None:
+    """A public function or class that the API reference does not document is a warning (an error under -W)."""
+    from sphinx.util import logging
+    documented = set(env.domaindata["py"]["objects"])
+    missing = [n for n in public_names() if n not in documented]
+    log = logging.getLogger(__name__)
+    for n in missing:
+        log.warning(f"API reference: public name {n} is not documented")
+
+
 def setup(app):
     app.connect("builder-inited", generate)
     app.connect("autodoc-process-docstring", plain_docstring, priority=600)
+    app.connect("env-check-consistency", check_api_coverage)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
