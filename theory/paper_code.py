@@ -53,8 +53,7 @@ def onebounce_prefactor():
     return generate("paper:onebounce/prefactor", build)["functions"][0]
 
 
-PATHMEMORY = ("groups", "free_u", "threshold", "calibration", "orbit", "local", "kernels", "memory", "reduction",
-              "prefactor")
+PATHMEMORY = ("groups", "free_u", "threshold", "calibration", "reduction", "prefactor")
 
 
 def pathmemory():

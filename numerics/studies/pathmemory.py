@@ -4,11 +4,11 @@ an integrator for the integro-differential equation (SI units throughout).
 What is specific to this model lives here: its parameters (PathMemoryParameters: the stated drop, the paper's drop
 calibrated at a memory, the groups beta, kappa_M, the threshold and the free speed), the paper's normalisation of
 the balances, the SI options of `orbit --model path-memory`, the calibrated path, the well-stiffness branches and
-the history integrator. The orbits and their stability are not: they are those of any memory model
+the history integrator's SI wrapper. The orbits and their stability are not: they are those of any memory model
 (numerics.methods.memory_orbits) run on the built-in `path-memory` model at the drop's values, so that `orbit
 --model path-memory` and `analyze --model path-memory` are one code path. Generated code of the paper's own
-derivations comes from theory.paper.pathmemory (theory.paper_code.pathmemory): groups, free speed, prefactor, the
-memory kernel of the integrator.
+derivations comes from theory.paper.pathmemory (theory.paper_code.pathmemory): groups, free speed, calibration,
+reduction, prefactor. The history integrator is that of any memory model (numerics.methods.history).
 
 Orbits (memory_orbits): on a grid of per_wavelength radii a Faraday wavelength and of speeds in the model's search
 range, the tangential balance's sign changes are joined across radii and the radial balance's sign changes along

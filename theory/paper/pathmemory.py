@@ -783,23 +783,15 @@ def calibration():
 def functions_recipe() -> dict:
     """What to generate for the numbers of the path-memory model (theory.paper_code.pathmemory names the
     callables), numpy back end with scipy's Bessel functions; parameters in the order of PARAMS (m, D, A, k_F, T_F,
-    Me, kappa, g). Integrands come without their weight exp(-sigma/T_M) (numerics.studies.pathmemory applies it).
+    Me, kappa, g). The orbits, their stability and the trajectories are those of any memory model, from the
+    built-in model's own generated code (theory.compiled), not from here.
 
     groups(*p) -> (kappa_M, beta, chi); free_u(beta) -> u; threshold(*p) -> Me_W;
-    calibration(m, k_F, T_F, Me, V_0, T_V, g) -> (D, A);
-    orbit(sigma, R, Omega, *p) -> (radial force integrand, J_0 of the tangential J_0 form);
-    local(R, Omega, *p) -> (L_0 entries, L_1 entries); kernels(sigma, R, Omega, *p) -> (B_0 entries, M_d entries);
-    memory(dx, dy, *p) -> b; reduction(*p) -> (gamma_0, V_0, m_a, T_V, omega_M);
+    calibration(m, k_F, T_F, Me, V_0, T_V, g) -> (D, A); reduction(*p) -> (gamma_0, V_0, m_a, T_V, omega_M);
     prefactor(u, beta) -> (rho_0, rho_2, delta_u)."""
     P = PARAMS
     gv = group_values()
     cal = calibration()
-    (_, _, (fr, _)) = _orbit_trace()
-    arg = 2 * S.k_F * S.R * sp.sin(S.Omega * sigma / 2)
-    w = weight()
-    L0, L1, B0, Md = corotating_kernels()
-    dx, dy = sp.symbols("d_x d_y", real=True)
-    b = memory_kernel().subs({xs: x - dx, ys: y - dy}, simultaneous=True).applyfunc(sp.simplify)
     red = rayleigh_reduction()
     rho0, rho2, du = prefactor_series()
     np_ = ["numpy", "scipy"]
@@ -808,10 +800,6 @@ def functions_recipe() -> dict:
         ((beta,), sp.sqrt(2 * beta - 1 - sp.sqrt(1 + 4 * beta)) / sp.sqrt(2), np_, False),
         (P, walking_threshold().equation.rhs, np_, False),
         ((S.m, S.k_F, S.T_F, Me, V_cal, T_V_cal, g), [cal[D], cal[A]], np_, False),
-        ((sigma, S.R, S.Omega) + P, [sp.simplify(fr / w), sp.besselj(0, arg)], np_, True),
-        ((S.R, S.Omega) + P, [list(L0), list(L1)], np_, False),
-        ((sigma, S.R, S.Omega) + P, [list(B0), list(Md)], np_, True),
-        ((dx, dy) + P, list(b), np_, True),
         (P, [red["gamma_0"], red["V_0"], red["m_a"], red["T_V"], red["omega_M"]], np_, False),
         ((u, beta), [rho0, rho2, du], np_, True),
     ]
