@@ -166,9 +166,12 @@ def test_sweep_near_optimum_matches_linear_theory_and_reports_fig4_axes():
 
 
 def test_sweep_in_two_processes_gives_the_serial_result():
+    """A plain concurrent.futures pool of the caller's own (started by forkserver: this test process may hold JAX's
+    threads, which a fork would copy mid-flight)."""
     g = [0.4, 1.0, 6.0]
+    import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
-    with ProcessPoolExecutor(2) as pool:
+    with ProcessPoolExecutor(2, mp_context=mp.get_context("forkserver")) as pool:
         one, two = T.convergence_sweep(g, executor=None), T.convergence_sweep(g, executor=pool)
     assert np.array_equal(one["rate"], two["rate"])
 
