@@ -38,6 +38,8 @@ nb_execution_raise_on_error = True
 nb_execution_timeout = 600
 nb_execution_show_tb = True
 nb_merge_streams = True
+# SymPy's LaTeX of the larger matrices (the co-rotating characteristic matrix) exceeds MathJax's default 5 KiB buffer
+mathjax3_config = {"tex": {"maxBuffer": 200 * 1024}}
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
 myst_heading_anchors = 3
 myst_ref_domains = ["std", "py"]
