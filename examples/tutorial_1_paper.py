@@ -98,8 +98,9 @@ print("paper:", row["paper_value"], " toolkit:", round(row["toolkit_value"], 6),
 print(row["summary"])
 
 # %% [markdown]
-# The toolkit's value, derived from the characteristic polynomial and checked by fits of transients, is not the
-# paper's: a finding, reported with its numbers (the summary above). `make reproduce` runs every claim and writes the whole report; the
+# The toolkit's value, derived from the characteristic polynomial and checked by the monodromy's slowest rate, is
+# not the paper's: a finding, reported with its numbers (the summary above). Fits of transients, the paper's own
+# method, are the separate claim `gamma-m-transient`. `make reproduce` runs every claim and writes the whole report; the
 # [ledger](../generated/ledger) and the [findings](../generated/findings) of this site are generated from it.
 
 # %%

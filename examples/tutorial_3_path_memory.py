@@ -56,7 +56,8 @@ for o in result.as_json()["orbits"]:
 # On a bath rotating at Omega_b (the orbital-quantisation experiments of Fort et al. 2010), the Coriolis force
 # takes the place of the well: `path-memory-rotating`, in the bath's frame. `radius_branches` follows every
 # branch of orbits in the radius, with Omega_b from the radial balance, and samples the stability along each
-# (stable solid, unstable dashed, wobbling dotted). Here at Me = 20, with few samples to keep it short.
+# (stable solid, unstable through a real root dashed, wobbling dotted; each stretch between two samples drawn
+# half in the kind of each). Here at Me = 20, with 5 samples a branch to keep it short.
 
 # %%
 import matplotlib.pyplot as plt
@@ -72,18 +73,23 @@ span = (0.25 * p.free_speed / (2 * p.lambda_F), 2.5 * p.free_speed / (2 * p.lamb
 branches = MO.radius_branches(cm, values, "Omega_b", span, points=5, bisections=1)
 style = {"stable": "-", "unstable": "--", "oscillatory": ":"}
 fig, ax = plt.subplots(figsize=(6.5, 4.5))
+x_of = lambda omega: 2 * omega * p.lambda_F / p.free_speed         # noqa: E731 (the experiments' axis)
 for b in branches:
-    curve = np.array(b["curve"], float)
+    curve = np.array(b["curve"], float)                              # rows (R, V, Omega_b)
     colour = "C0" if b["sense"] == -1 else "C1"
-    ax.plot(2 * curve[:, 2] * p.lambda_F / p.free_speed, curve[:, 0] / p.lambda_F, color=colour, alpha=0.25)
-    for q in b["points"]:
-        ax.plot(2 * q["value"] * p.lambda_F / p.free_speed, q["radius"] / p.lambda_F, "o" if q["kind"] == "stable"
-                else "x", color=colour)
-ax.plot([], [], "o", color="k", label="stable sample")
-ax.plot([], [], "x", color="k", label="unstable sample")
+    pts = b["points"]
+    for q0, q1 in zip(pts, pts[1:]):                                  # between samples: the kind of each end
+        mid = (q0["radius"] + q1["radius"]) / 2
+        for q, r0, r1 in ((q0, q0["radius"], mid), (q1, mid, q1["radius"])):
+            R = np.linspace(r0, r1, 20)
+            ax.plot(x_of(np.interp(R, curve[:, 0], curve[:, 2])), R / p.lambda_F, color=colour,
+                    ls=style[q["kind"]])
+for kind, ls in style.items():
+    ax.plot([], [], color="k", ls=ls, label=kind)
 ax.set_xlabel(r"$2\Omega_b \lambda_F / u_0$")
 ax.set_ylabel(r"$R / \lambda_F$")
-ax.set_title("path-memory-rotating, Me = 20: sense -1 blue, +1 orange")
+ax.set_title("path-memory-rotating, Me = 20: sense -1 blue, +1 orange (where there are any)")
 ax.legend()
 plt.show()
-print(len(branches), "branches;", sum(len(b["points"]) for b in branches), "stability samples")
+print(len(branches), "branches of senses", sorted({b["sense"] for b in branches}), ";",
+      sum(len(b["points"]) for b in branches), "stability samples")
