@@ -31,7 +31,7 @@ $(OUT)/report.json: | $(VENV)/.installed
 
 # the documentation site, offline, warnings as errors, every tutorial executed; then every internal link checked
 docs: $(VENV)/.installed-docs $(OUT)/report.json
-	rm -rf docs/_build
+	rm -rf docs/_build docs/generated docs/tutorials docs/jupyter_execute
 	RAYLEIGH_WALKER_REPORT=$(abspath $(OUT))/report.json $(BIN)/python -m sphinx -b html -W --keep-going -E docs docs/_build/html
 	$(BIN)/python docs/_ext/check_links.py docs/_build/html
 
