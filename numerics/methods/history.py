@@ -31,6 +31,10 @@ EPS = 1e-9
 MAX_PAST = 2_000_000                      # stored past points (positions and velocities: 64 MB)
 
 
+class LeftDiscError(RuntimeError):
+    """The drop left the disc r <= max_radius that the run was given (the CLI: exit 1, one line)."""
+
+
 @dataclass(frozen=True)
 class HistoryTrajectory:
     """t, states (4, n) = (x, y, v_x, v_y) on the step grid (every `every`-th step), the step, the memory cut, the
@@ -157,8 +161,7 @@ def integrate(hs: HistorySystem, t_max: float, step: float, history=None, start=
               max_radius: float | None = None, progress=None) -> HistoryTrajectory:
     """From t = 0 to t_max at the fixed step h. `history(t) -> (x, y, v_x, v_y)` (t <= 0, vectorised) gives a past;
     or `start` = (x, y, v_x, v_y) with none (the drop put down at t = 0: lags beyond t carry no weight). A drop that
-    leaves `max_radius` stops the run (RuntimeError). `every`: keep every n-th step; progress(done, total)."""
-    from rayleigh_walker.numerics.methods.modes import ModeRangeError
+    leaves `max_radius` stops the run (LeftDiscError). `every`: keep every n-th step; progress(done, total)."""
     h = finite_real("step", step, positive=True)
     t_max = finite_real("t-max", t_max, positive=True)
     if (history is None) == (start is None):
@@ -249,7 +252,7 @@ def integrate(hs: HistorySystem, t_max: float, step: float, history=None, start=
         if not (np.all(np.isfinite(X[n + 1])) and np.all(np.isfinite(Vv[n + 1]))):
             raise RuntimeError(f"the integration diverged at t = {(k + 1) * h:.6g} (step {h:.3g})")
         if math.hypot(*X[n + 1]) > r_max:
-            raise ModeRangeError(f"max-radius={r_max:.6g}: the drop left it at t = {(k + 1) * h:.6g} (radius "
+            raise LeftDiscError(f"max-radius={r_max:.6g}: the drop left it at t = {(k + 1) * h:.6g} (radius "
                                  f"{math.hypot(*X[n + 1]):.6g}); allowed: a larger --max-radius")
         if progress and (k + 1) % report == 0:
             progress(k + 1, n_steps)
