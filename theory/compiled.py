@@ -325,27 +325,26 @@ class CompiledModel:
 
     def wave_modes(self) -> dict:
         """The mode form of a path-memory integrand (theory.steps.modes.modes_recipe): {'applies', 'reason', and
-        where it applies 'local' (x, y, v_x, v_y, *p) -> (a_x, a_y) and 'wave' (*p) -> (k, c, alpha, c_w), 'latex'}."""
+        where it applies 'wave' (*p) -> (k, c, alphas, c_ws), 'terms', 'latex', 'steps'}."""
         def build():
             from rayleigh_walker.theory.steps import modes
             return modes.modes_recipe(self.model())
         rec = self.recipe("wave-modes", build=build)
         out = dict(rec["payload"])
         if out["applies"]:
-            out["local"], out["wave"] = rec["functions"]
+            out["wave"] = rec["functions"][0]
         return out
 
     def history_terms(self) -> list:
-        """[local (x, y, v_x, v_y, *p) -> (a_x, a_y), integrand (x, y, v_x, v_y, x_s, y_s, sigma, *p) -> (b_x, b_y),
-        weight (sigma, *p) -> w] of a memory model, for the history integrator (numerics.methods.history): any
-        integrand and weight."""
+        """[integrand (x, y, v_x, v_y, x_s, y_s, sigma, *p) -> (b_x, b_y), weight (sigma, *p) -> w] of a memory
+        model, for the history integrator (numerics.methods.history): any integrand and weight (the local
+        acceleration is `rhs`)."""
         def build():
             m = self.model()
             if not m.has_memory:
                 raise ModelError(f"model {m.name!r} has no memory term")
             np_ = ["numpy", "scipy"]
-            return {"functions": [(m.state + m.symbols, list(m.acceleration), np_, True),
-                                  (m.state + tuple(m.lagged) + (m.lag,) + m.symbols, list(m.memory), np_, True),
+            return {"functions": [(m.state + tuple(m.lagged) + (m.lag,) + m.symbols, list(m.memory), np_, True),
                                   ((m.lag,) + m.symbols, m.weight, np_, False)]}
         return self.recipe("history", build=build)["functions"]
 

@@ -82,13 +82,13 @@ def memory_cut(weight, tail: float = TAIL) -> tuple[float, float]:
 
 
 class HistorySystem:
-    """A compiled memory model at parameter values: the local acceleration a(x, v), the integrand b and the weight
-    w as generated functions (theory.compiled.CompiledModel.history_terms)."""
+    """A compiled memory model at parameter values: the local acceleration a(x, v) (CompiledModel.rhs), the
+    integrand b and the weight w (CompiledModel.history_terms), as generated functions."""
 
     def __init__(self, cm, values: dict, length: float, tail: float = TAIL):
-        fns = cm.history_terms()
         self.cm, self.p = cm, cm.point(values)
-        self._local, self._b, self._w = fns
+        self._rhs = cm.rhs("numpy")                       # (v_x, v_y, a_x, a_y) without the memory term
+        self._b, self._w = cm.history_terms()
         self.length = float(length)
         self.cut, self.weight_beyond_cut = memory_cut(self.weight, tail)
 
@@ -96,7 +96,7 @@ class HistorySystem:
         return self._w(sigma, *self.p)
 
     def local(self, x, v):
-        return np.array(self._local(x[0], x[1], v[0], v[1], *self.p), float)
+        return np.array(self._rhs(x[0], x[1], v[0], v[1], *self.p)[2:], float)
 
     def integrand(self, x, v, past, sigma):
         """b at the drop (x, v) and the past positions past (n, 2) at lags sigma (n,), as (b_x, b_y) of shape (n,);
@@ -124,12 +124,12 @@ def default_step(hs: HistorySystem, start, period: float | None = None) -> float
     """h = min(T_M/20, 1/(4 |lambda|_max), period/200): resolves the memory time (T_M: the lag where w has fallen
     by 1/e, taken as cut/tail), the fastest local rate (|lambda|_max of the local acceleration's Jacobian at the
     start, by central differences: RK4 is stable for h |lambda| < 2.78) and the orbit."""
-    x, v = np.asarray(start[:2], float), np.asarray(start[2:4], float)
+    s0 = np.asarray(start[:4], float)
     J = np.zeros((4, 4))
     J[0, 2] = J[1, 3] = 1.0
     for i in range(4):
-        d = 1e-6 * max(1.0, abs(float(np.r_[x, v][i])))
-        up, dn = np.r_[x, v].astype(float), np.r_[x, v].astype(float)
+        d = 1e-6 * max(1.0, abs(float(s0[i])))
+        up, dn = s0.copy(), s0.copy()
         up[i] += d
         dn[i] -= d
         J[2:, i] = (hs.local(up[:2], up[2:]) - hs.local(dn[:2], dn[2:])) / (2 * d)
@@ -140,10 +140,28 @@ def default_step(hs: HistorySystem, start, period: float | None = None) -> float
     return min(h, period / 200) if period else h
 
 
-def circle_history(radius: float, speed: float, sense: int, kick: float = 0.0):
-    """The past of the circular orbit (radius, speed, sense) at angle 0 at t = 0, as numerics.methods.modes.on_orbit
-    has it (vectorised over t <= 0); `kick` (relative) moves the drop outward at t = 0 only."""
-    W = sense * speed / radius
+def composite_weights(m: int, h: float) -> np.ndarray:
+    """Weights of order 4 on m + 1 points of the step h (m >= 1): Simpson, closed by Simpson's 3/8 rule on the last
+    three intervals where m is odd (the trapezoid where m = 1)."""
+    w = np.zeros(m + 1)
+    if m == 1:
+        w[:] = h / 2
+        return w
+    even = m if m % 2 == 0 else m - 3
+    if even:
+        w[:even + 1] = 1.0
+        w[1:even:2], w[2:even:2] = 4.0, 2.0
+        w[:even + 1] *= h / 3
+    if m % 2:
+        w[even:] += np.array([1.0, 3.0, 3.0, 1.0]) * 3 * h / 8
+    return w
+
+
+def circle_history(radius: float, omega: float, kick: float = 0.0):
+    """The past of the circular orbit of radius `radius` and signed angular frequency `omega` (> 0 counter-
+    clockwise) at angle 0 at t = 0, as numerics.methods.modes.on_orbit has it (vectorised over t <= 0); `kick`
+    (relative) moves the drop outward at t = 0 only."""
+    W = omega
 
     def history(t):
         t = np.asarray(t, float)
@@ -181,9 +199,7 @@ def integrate(hs: HistorySystem, t_max: float, step: float, history=None, start=
     else:
         X[:N + 1], Vv[:N + 1] = np.asarray(start[:2], float), np.asarray(start[2:4], float)
         born = True
-    simpson = np.ones(N + 1)
-    simpson[1:-1:2], simpson[2:-1:2] = 4.0, 2.0
-    simpson *= h / 3
+    simpson = composite_weights(N, h)                # N even: plain composite Simpson
     jj = np.arange(N + 1)
     g2 = np.array([0.5 - 0.5 / math.sqrt(3), 0.5 + 0.5 / math.sqrt(3)])
     lags = {c: c * h + jj * h for c in (0.0, 0.5, 1.0)}
@@ -198,7 +214,7 @@ def integrate(hs: HistorySystem, t_max: float, step: float, history=None, start=
             if m == 0:
                 F = np.zeros(2)
             else:
-                wt = lived_rule(m) * raw[c][:m + 1]
+                wt = composite_weights(m, h) * raw[c][:m + 1]
                 bx, by = hs.integrand(xs, vs, X[n - jj[:m + 1]], lags[c][:m + 1])
                 F = np.array([np.dot(wt, bx), np.dot(wt, by)])
         else:
@@ -214,22 +230,6 @@ def integrate(hs: HistorySystem, t_max: float, step: float, history=None, start=
                 b = hs.integrand(xs, vs, xp[None, :], np.array([tau * gs]))
                 F += wg * np.array([b[0][0], b[1][0]])
         return F
-
-    def lived_rule(m):
-        """Weights of order 4 on m + 1 points (m >= 1): Simpson, closed by Simpson's 3/8 rule on the last three
-        intervals where m is odd (the trapezoid where m = 1)."""
-        w = np.zeros(m + 1)
-        if m == 1:
-            w[:] = h / 2
-            return w
-        even = m if m % 2 == 0 else m - 3
-        if even:
-            w[:even + 1] = 1.0
-            w[1:even:2], w[2:even:2] = 4.0, 2.0
-            w[:even + 1] *= h / 3
-        if m % 2:
-            w[even:] += np.array([1.0, 3.0, 3.0, 1.0]) * 3 * h / 8
-        return w
 
     def accel(x, v, F):
         return hs.local(x, v) + F

@@ -127,7 +127,7 @@ class ModeSystem:
             raise ParameterError(f"method=modes: model {cm.name!r} has no mode form ({info['reason']}); allowed: "
                                  "--method history")
         self.cm, self.p = cm, cm.point(values)
-        self._local = info["local"]
+        self._rhs = cm.rhs("numpy")                       # (v_x, v_y, a_x, a_y) without the memory term
         wave = [float(v) for v in info["wave"](*self.p)]
         n = int(info.get("terms", 1))
         self.k, self.c = wave[0], wave[1]
@@ -141,6 +141,10 @@ class ModeSystem:
         th = np.arange(self.N) * math.pi / self.N
         self.ex, self.ey = np.cos(th), np.sin(th)
         self.error_bound = abs(self.c) * self.k * direction_error(self.N, self.z) * self.force_scale
+
+    def _local(self, x, y, vx, vy, *p):
+        """(a_x, a_y) without the memory term."""
+        return self._rhs(x, y, vx, vy, *p)[2:]
 
     @property
     def size(self) -> int:
@@ -158,7 +162,7 @@ class ModeSystem:
         co, si = np.cos(ph), np.sin(ph)
         w = S.sum(axis=0) * co - C.sum(axis=0) * si
         g = self.c * self.k / N
-        ax, ay = self._local(x, y, vx, vy, *self.p)
+        _, _, ax, ay = self._rhs(x, y, vx, vy, *self.p)
         out = np.empty_like(s)
         out[0], out[1] = vx, vy
         out[2] = ax + g * np.dot(self.ex, w)
@@ -210,6 +214,16 @@ class ModeSystem:
     def _wave(self) -> dict:
         return {"k": self.k, "c": self.c, "alphas": self.alphas.tolist(), "c_w": self.coefs.tolist()}
 
+    def _meta(self, integrator: str, rtol: float, scale, steps: int, seconds: float) -> dict:
+        """The run's meta, the same keys for either back end."""
+        return {"method": "modes", "integrator": integrator, "directions": self.N, "states": self.size,
+                "max_radius": self.max_radius, "rtol": rtol, "atol_scale": scale[:5].tolist(), "steps": steps,
+                "error_bound_force": self.error_bound, "integration_seconds": seconds, "wave": self._wave()}
+
+    def _left(self, t: float) -> ModeRangeError:
+        return ModeRangeError(f"the drop left the disc r <= {self.max_radius:.6g} (max-radius) at t = {t:.6g}; the "
+                              f"{self.N} directions were chosen for it: allowed: run again with a larger --max-radius")
+
     def _scale(self, s0) -> np.ndarray:
         """Each state's scale (atol = rtol times it): R_max, twice the initial speed, |c_w|/alpha."""
         scale = np.empty(self.size)
@@ -257,9 +271,7 @@ class ModeSystem:
             steps += sol.t.size - 1
             if sol.status == 1:
                 te = float(sol.t_events[0][0])
-                raise ModeRangeError(f"the drop left the disc r <= {self.max_radius:.6g} (max-radius) at t = {te:.6g}; "
-                                     f"the {self.N} directions were chosen for it: allowed: run again with a larger "
-                                     "--max-radius")
+                raise self._left(te)
             j = np.searchsorted(t_out, t1, side="right") if i < chunks - 1 else t_out.size
             if j > k:
                 out[:, k:j] = sol.sol(t_out[k:j])[:4]
@@ -271,10 +283,7 @@ class ModeSystem:
             if progress:
                 progress(i + 1, chunks)
         seconds = time.perf_counter() - clock
-        meta = {"method": "modes", "integrator": "scipy DOP853 (solve_ivp)", "directions": self.N,
-                "states": self.size, "max_radius": self.max_radius,
-                "rtol": rtol, "atol_scale": scale[:5].tolist(), "steps": steps,
-                "error_bound_force": self.error_bound, "integration_seconds": seconds, "wave": self._wave()}
+        meta = self._meta("scipy DOP853 (solve_ivp)", rtol, scale, steps, seconds)
         return ModeTrajectory(t_out, out, meta, t_out[keep], self.summed(amps))
 
 
@@ -327,9 +336,7 @@ class ModeSystem:
                                                jnp.linspace(t0, t1, a + 1)[1:], params)
             steps += int(nst)
             if bool(hit):
-                raise ModeRangeError(f"the drop left the disc r <= {R:.6g} (max-radius) at t = {float(t_end):.6g}; "
-                                     f"the {N} directions were chosen for it: allowed: run again with a larger "
-                                     "--max-radius")
+                raise self._left(float(t_end))
             if not bool(ok):
                 raise RuntimeError(f"diffrax Dopri8 failed between t = {t0:.6g} and {t1:.6g}")
             out[:, i * m + 1:(i + 1) * m + 1] = np.asarray(ys[0]).T
@@ -339,10 +346,8 @@ class ModeSystem:
             if progress:
                 progress(i + 1, chunks)
         seconds = time.perf_counter() - clock
-        meta = {"method": "modes", "integrator": "diffrax Dopri8 (JAX, jit)", "directions": N, "states": self.size,
-                "max_radius": R, "rtol": rtol, "atol_scale": scale[:5].tolist(), "steps": steps,
-                "error_bound_force": self.error_bound, "integration_seconds": seconds,
-                "compile_seconds": compile_seconds, "wave": self._wave()}
+        meta = self._meta("diffrax Dopri8 (JAX, jit)", rtol, scale, steps, seconds) | {"compile_seconds":
+                                                                                         compile_seconds}
         return ModeTrajectory(t_out, out, meta, np.concatenate(amp_t), self.summed(np.concatenate(amps)))
 
 

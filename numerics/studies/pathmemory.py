@@ -300,20 +300,9 @@ def integrate(p: PathMemoryParameters, history, t_max: float, step: float | None
 
 def on_orbit(o: Orbit, radial_kick: float = 0.0):
     """The history of the orbit (counter-clockwise, at angle 0 at t = 0) for `integrate`; `radial_kick`
-    (relative) moves the drop outward at t = 0 only."""
-    R, W = o.radius, o.orbital_frequency
-
-    def history(t):
-        t = np.asarray(t, float)
-        x, y = R * np.cos(W * t), R * np.sin(W * t)
-        vx, vy = -R * W * np.sin(W * t), R * W * np.cos(W * t)
-        out = np.array([x, y, vx, vy])
-        if radial_kick:
-            last = t == 0
-            out[0] = np.where(last, x * (1 + radial_kick), x)
-            out[1] = np.where(last, y * (1 + radial_kick), y)
-        return out
-    return history
+    (relative) moves the drop outward at t = 0 only (numerics.methods.history.circle_history)."""
+    from rayleigh_walker.numerics.methods.history import circle_history
+    return circle_history(o.radius, o.orbital_frequency, radial_kick)
 
 
 def measured_rate(traj, o: Orbit, skip_periods: float = 1.0):

@@ -131,17 +131,14 @@ def mode_form(model) -> Derived:
 def modes_recipe(model) -> dict:
     """What to generate for the mode integrator (numerics.methods.modes), or a payload saying why it does not apply.
 
-    local(x, y, v_x, v_y, *p) -> (a_x, a_y), the acceleration without the memory term (numpy); wave(*p) -> (k, c,
-    alpha_1..alpha_n, c_1..c_n) of the weight's n exponentials. Payload: {"applies", "reason", "terms" (n),
+    wave(*p) -> (k, c, alpha_1..alpha_n, c_1..c_n) of the weight's n exponentials (the acceleration without the
+    memory term is the model's right-hand side, theory.compiled.CompiledModel.rhs). Payload: {"applies", "reason", "terms" (n),
     "latex", "steps" (the mode form's derivation)}."""
     wf = wave_form(model)
     if wf.k is None:
         return {"functions": [], "payload": {"applies": False, "reason": wf.reason}}
     d = mode_form(model)
-    pars = model.symbols
-    np_ = ["numpy", "scipy"]
-    fns = [(model.state + pars, list(model.acceleration), np_, True),
-           (pars, [wf.k, wf.c, *wf.rates, *wf.coefficients], "math", False)]
+    fns = [(model.symbols, [wf.k, wf.c, *wf.rates, *wf.coefficients], "math", False)]
     return {"functions": fns, "payload": {"applies": True, "reason": "", "latex": d.latex(), "terms": len(wf.rates),
                                           "steps": d.render_steps()}}
 
