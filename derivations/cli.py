@@ -418,13 +418,13 @@ def cmd_trajectory(args) -> int:
     given = _assignments(args.set)
     cm = compiled.builtin(args.model) if args.model else compiled.from_file(args.model_file)
     cm.values(**given)
+    options = dict(t_max=args.t_max, start=args.start, position=args.position, velocity=args.velocity,
+                   max_radius=args.max_radius, method=args.method, rtol=args.rtol,
+                   samples_per_second=args.samples_per_second, backend=args.backend)
     if args.ensemble:
         from rayleigh_walker.theory.machinery.validation import finite_real
         spread = finite_real("kick-spread", args.kick_spread)
         kicks = TJ.ensemble_kicks(args.kick, spread, args.ensemble)
-        options = dict(t_max=args.t_max, start=args.start, position=args.position, velocity=args.velocity,
-                       max_radius=args.max_radius, method=args.method, rtol=args.rtol,
-                       samples_per_second=args.samples_per_second, backend=args.backend)
         TJ.parse_start(args.start)
         model = ("builtin", args.model) if args.model else ("file", os.path.abspath(args.model_file))
         with counter("ensemble", len(kicks)) as tick:
@@ -435,9 +435,7 @@ def cmd_trajectory(args) -> int:
             print(f"{len(metas)} trajectories -> {metas[0]['file']} ... {metas[-1]['file']}")
         return 0
     with counter("trajectory", 50) as tick:
-        arrays, meta = TJ.run(cm, given, args.t_max, args.start, args.position, args.velocity, args.kick,
-                              args.max_radius, args.method, args.rtol, args.samples_per_second, progress=tick,
-                              backend=args.backend)
+        arrays, meta = TJ.run(cm, given, kick=args.kick, progress=tick, **options)
     TJ.write_npz(args.out, arrays, meta)
     if args.json:
         print(json.dumps(meta, indent=2))

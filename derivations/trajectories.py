@@ -86,8 +86,8 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
             "t_max": t_max, "toolkit_version": toolkit_version()}
     if method not in ("auto", "modes", "history"):
         raise ParameterError(f"method={method!r}: allowed: auto, modes, history")
-    modes_info = cm.wave_modes()
     if method == "auto":
+        modes_info = cm.wave_modes()
         method = "modes" if modes_info["applies"] else "history"
         meta["method_reason"] = ("the integrand is c grad J_0(k |x - x_s|): the mode form applies" if
                                  modes_info["applies"] else f"no mode form ({modes_info['reason']})")
@@ -100,14 +100,13 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
         if math.hypot(*pos) >= r_max:
             raise ParameterError(f"position={pos}: at radius {math.hypot(*pos):.6g}; allowed: inside max-radius "
                                  f"{r_max:.6g}")
+    if (radius if kind == "orbit" else math.hypot(*pos)) * abs(1 + kick) >= r_max:
+        raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
     if method == "modes":
-        from rayleigh_walker.numerics.methods.modes import ModeSystem
+        from rayleigh_walker.numerics.methods.modes import ModeSystem, jax_available
         ms = ModeSystem(cm, values, r_max)
         s0 = ms.on_orbit(radius, speed, sense) if kind == "orbit" else ms.still(pos, vel)
         s0[:2] *= 1 + kick
-        if math.hypot(s0[0], s0[1]) >= r_max:
-            raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
-        from rayleigh_walker.numerics.methods.modes import jax_available
         if backend == "auto":
             backend = "jax" if jax_available() else "scipy"
         tr = ms.run(s0, t_max, rtol=rtol, samples=n, progress=progress, backend=backend)
@@ -134,7 +133,7 @@ def _history(cm, values, orbit, start, kick, t_max, n, r_max, progress):
     hs = H.HistorySystem(cm, values, r_max)
     if orbit is not None:
         sense, radius, speed = orbit
-        past = H.circle_history(radius, speed, sense, kick)
+        past = H.circle_history(radius, sense * speed / radius, kick)
         s0 = past(np.array([0.0]))[:, 0]
         period = 2 * math.pi * radius / speed
         h = H.default_step(hs, s0, period)
@@ -142,8 +141,6 @@ def _history(cm, values, orbit, start, kick, t_max, n, r_max, progress):
     else:
         s0 = np.array(start, float)
         s0[:2] *= 1 + kick
-        if math.hypot(s0[0], s0[1]) >= r_max:
-            raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
         h = H.default_step(hs, s0)
         tr = H.integrate(hs, t_max, h, start=s0, max_radius=r_max, progress=progress)
     t = np.linspace(0.0, t_max, n + 1)

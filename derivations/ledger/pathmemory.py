@@ -78,20 +78,22 @@ def _branch_task(item) -> list:
                               bisections=BRANCH_BISECTIONS)
 
 
+def _cached(name: str, inputs: dict, compute):
+    """codegen.cached_result keyed also by the sources of numerics/ and of this ledger: (data, hit)."""
+    from pathlib import Path
+    from rayleigh_walker.theory.machinery import codegen
+    return codegen.cached_result(name, inputs, compute, sources=(Path(MO.__file__).resolve().parent.parent,
+                                                                   Path(__file__).resolve().parent))
+
+
 def branch_runs() -> dict:
     """{figure: {Me: branches}} for BRANCH_FIGURES at MAP_MEMORIES, from the results cache where the same code has
     computed them before (theory.machinery.codegen.cached_result: keyed by the sources of theory/, numerics/ and
     this module, and the settings), else computed now, serially (about 2 minutes on one core)."""
-    from pathlib import Path
-    from rayleigh_walker.theory.machinery import codegen
     items = [(f, Me) for f in BRANCH_FIGURES for Me in MAP_MEMORIES]
     inputs = {"figures": {f: list(v[:2]) for f, v in BRANCH_FIGURES.items()}, "memories": list(MAP_MEMORIES),
               "points": BRANCH_POINTS, "bisections": BRANCH_BISECTIONS}
-    here = Path(__file__).resolve()
-    numerics = Path(MO.__file__).resolve().parent.parent
-    data, hit = codegen.cached_result("path-memory-branch-figures", inputs,
-                                      lambda: parallel.map_tasks(_branch_task, items, None),
-                                      sources=(numerics, here.parent))
+    data, hit = _cached("path-memory-branch-figures", inputs, lambda: parallel.map_tasks(_branch_task, items, None))
     out = {f: {} for f in BRANCH_FIGURES}
     for (f, Me), brs in zip(items, data):
         out[f][Me] = brs
@@ -147,9 +149,6 @@ HIGH_MEMORY, HIGH_T, HIGH_KICK, HIGH_RADIUS, HIGH_SKIP = 100.0, 1000.0, 0.01, 0.
 def high_memory_run() -> dict:
     """The statistics of the report's high-memory trajectory (numerics.methods.trajectory_stats), and its path
     every 0.5 s, from the results cache where the same code computed them (else about 20 s on one core)."""
-    from pathlib import Path
-    from rayleigh_walker.theory.machinery import codegen
-
     def compute():
         from rayleigh_walker.numerics.methods.modes import ModeSystem
         from rayleigh_walker.numerics.methods.trajectory_stats import statistics
@@ -168,9 +167,7 @@ def high_memory_run() -> dict:
         return {"stats": stats, "path": [tr.states[0][::5].tolist(), tr.states[1][::5].tolist()],
                 "orbit_radius": o.radius, "directions": ms.N, "steps": tr.meta["steps"]}
     inputs = {"Me": HIGH_MEMORY, "t": HIGH_T, "kick": HIGH_KICK, "radius": HIGH_RADIUS, "skip": HIGH_SKIP}
-    here = Path(__file__).resolve()
-    data, hit = codegen.cached_result("path-memory-high-memory-trajectory", inputs, compute,
-                                      sources=(Path(MO.__file__).resolve().parent.parent, here.parent))
+    data, hit = _cached("path-memory-high-memory-trajectory", inputs, compute)
     return {**data, "cached": hit}
 
 
