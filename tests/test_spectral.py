@@ -55,6 +55,17 @@ def test_explicit_order_gives_same_tones_as_automatic_order():
         assert abs(a.frequency - b.frequency) < 1e-10
 
 
+def test_without_errors_the_tones_are_the_same_numbers_and_the_errors_nan():
+    rng = np.random.default_rng(3)
+    t = time_grid()
+    x = synth(t, TRUE_TONES) + 1e-4 * rng.standard_normal(t.size)
+    full, bare = estimate_tones(t, x, order=8), estimate_tones(t, x, order=8, errors=False)
+    assert [(a.frequency, a.decay, a.amplitude, a.phase) for a in full] \
+        == [(b.frequency, b.decay, b.amplitude, b.phase) for b in bare]
+    assert all(np.isnan(b.frequency_err) and np.isnan(b.decay_err) for b in bare)
+    assert all(np.isfinite(a.frequency_err) and a.frequency_err > 0 for a in full)
+
+
 @pytest.mark.parametrize("offset", [0.7, -0.7])
 def test_constant_offset_is_a_zero_frequency_tone(offset):
     t = time_grid(300)

@@ -170,7 +170,7 @@ def _log_poles(z, dt):
 
 
 def estimate_tones(t, x, order=None, *, rtol=1e-10, noise_factor=5.0,
-                   max_samples=2000):
+                   max_samples=2000, errors=True):
     """Damped-tone decomposition of uniformly sampled real x(t) by the matrix pencil.
 
     Returns a tuple of :class:`Tone`, sorted by amplitude descending, with
@@ -199,6 +199,10 @@ def estimate_tones(t, x, order=None, *, rtol=1e-10, noise_factor=5.0,
     ceil(N / max_samples) before everything else (pencil, amplitudes, errors).
     This lowers the highest resolvable frequency to pi / (stride dt); content
     above it aliases (no anti-alias filter is applied).
+
+    ``errors=False`` skips the uncertainty (its two extra Hankel SVDs and the
+    Gauss-Newton covariance, two thirds of the cost): ``frequency_err`` and
+    ``decay_err`` are then NaN; the tones themselves are the same numbers.
     """
     t, x, dt = _check_series(t, x)
     if isinstance(max_samples, bool) or not isinstance(max_samples, (int, np.integer)) \
@@ -225,8 +229,8 @@ def estimate_tones(t, x, order=None, *, rtol=1e-10, noise_factor=5.0,
     E, c_scaled, c = _fit_amplitudes(s, tau, x)
     keep = np.flatnonzero(s.imag >= 0.0)
 
-    spread = np.zeros((keep.size, 2))
-    for L in (n // 4, n // 2):
+    spread = np.zeros((keep.size, 2)) if errors else np.full((keep.size, 2), np.nan)
+    for L in (n // 4, n // 2) if errors else ():
         if L == L0 or L < order:
             continue
         s_alt = _log_poles(_pencil_poles(_hankel_svd(x, L)[1], order), dt)
@@ -234,7 +238,7 @@ def estimate_tones(t, x, order=None, *, rtol=1e-10, noise_factor=5.0,
         for j, k in enumerate(keep):
             diff = s_alt[np.argmin(np.abs(s_alt - s[k]))] - s[k]
             spread[j] = np.maximum(spread[j], [abs(diff.real), abs(diff.imag)])
-    noise = _noise_errors(s, E, c_scaled, tau, x, keep)
+    noise = _noise_errors(s, E, c_scaled, tau, x, keep) if errors else [(np.nan, np.nan)] * keep.size
 
     tones = []
     for j, k in enumerate(keep):

@@ -57,7 +57,7 @@ def _initial(delta: float):
 def _tone_near(t, x, target: float) -> float:
     """The pencil tone nearest the linear f_1^+ among those carrying at least 1e-2 of the largest tone that is
     not the orbit's carrier (f = 1)."""
-    found = spectral.estimate_tones(t, x, order=24)
+    found = spectral.estimate_tones(t, x, order=24, errors=False)     # only the frequencies are used
     side = [tn for tn in found if abs(tn.frequency - 1.0) > 0.05]
     big = max((tn.amplitude for tn in side), default=0.0)
     cands = [tn for tn in side if abs(tn.frequency - target) < 0.3 and tn.amplitude > 1e-2 * big]
