@@ -56,6 +56,8 @@ def test_reproduce_shows_its_stages_with_progress(tmp_path, monkeypatch, capsys)
     monkeypatch.setattr(report, "FIGURES", {})
     monkeypatch.setattr(report, "MEMORY_JOBS", [])
     monkeypatch.setattr(report, "all_equations", lambda: [])
+    # the results cache is keyed by the sources, which a monkeypatch does not change: off, so computed here, never stored
+    monkeypatch.setattr(report.codegen, "enabled", lambda: False)
     assert cli.main(["reproduce", "--out", str(tmp_path / "rep"), "--no-pdf", "--progress"]) == 0
     cap = capsys.readouterr()
     assert "reproduce" in cap.err and "claim gamma-m-conversion" in cap.err and "%" in cap.err

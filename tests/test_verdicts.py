@@ -183,6 +183,8 @@ def test_forced_check_failure_gives_check_failed_and_exit_1(tmp_path, monkeypatc
     monkeypatch.setattr(report, "FIGURES", {})
     monkeypatch.setattr(report, "MEMORY_JOBS", [])
     monkeypatch.setattr(report, "all_equations", lambda: [])
+    # the results cache is keyed by the sources, which a monkeypatch does not change: off, so computed here, never stored
+    monkeypatch.setattr(report.codegen, "enabled", lambda: False)
     out = tmp_path / "rep"
     assert cli.main(["reproduce", "--out", str(out), "--quiet", "--no-pdf"]) == 1
     assert "gamma-m-conversion" in capsys.readouterr().err

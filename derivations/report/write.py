@@ -5,13 +5,15 @@ failing run leaves nothing half-written.
 """
 from __future__ import annotations
 
+import base64
 import json
 import os
 import shutil
 import subprocess
 import tempfile
+from pathlib import Path
 
-from rayleigh_walker.theory.machinery import latex
+from rayleigh_walker.theory.machinery import codegen, latex
 
 from rayleigh_walker.derivations import ledger
 from rayleigh_walker.derivations.ledger import claims as ledger_claims
@@ -70,9 +72,11 @@ def markdown(rows: list[dict]) -> str:
             "Me = " + ", ".join(f"{m:g}" for m in ledger_pathmemory.MAP_MEMORIES) + ", its unstable transient, the "
             "rotating bath at low memory, the onset diagrams in a well and on a rotating bath for Me in "
             f"[{ledger_pathmemory.ONSET_MEMORY[1]:g}, {ledger_pathmemory.ONSET_MEMORY[2]:g}]). Cached on disk: the "
-            "generated code, the branches of the two branch figures, the two onset diagrams and the high-memory "
-            "trajectory (theory.machinery.codegen.cached_result: keyed by the sources of theory/, numerics/ and the "
-            "ledger and by their settings, so that any change to that code computes them anew).", "",
+            "generated code, each claim's row of this table, equations.tex, each figure, the branches of the two "
+            "branch figures, the two onset diagrams and the high-memory trajectory "
+            "(theory.machinery.codegen.cached_result: keyed by the sources of theory/, numerics/ and derivations/, "
+            "the libraries' versions and the settings, so that any change to that code computes them anew; "
+            "`--no-cache` computes everything).", "",
             "Equations: [equations.tex](equations.tex)" + (" ([pdf](equations.pdf))" if pdflatex_available() else ""), ""]
     return "\n".join(out)
 
@@ -119,6 +123,47 @@ def check_writable(out_dir: str) -> None:
         raise OSError(f"--out={out_dir!r}: cannot write there ({err.strerror})") from None
 
 
+#: the code a claim row, equations.tex or a figure is computed by besides theory/ (which codegen's toolkit version
+#: covers): numerics/ and derivations/ (the ledger, the report, and what the report draws with)
+SOURCES = (Path(ledger_claims.__file__).resolve().parents[2] / "numerics", Path(ledger.__file__).resolve().parents[1])
+
+
+def _figure_inputs() -> dict:
+    from importlib.metadata import version
+    return {"matplotlib": version("matplotlib")}
+
+
+def _entries(claims, beyond) -> dict:
+    """{stage name: (inputs, compute)} of every part of the report that the results cache keeps: each claim's row
+    (ledger_claims.evaluate), equations.tex, each finding beyond the paper, each figure (its files' bytes, base64)
+    and onebounce_memory.json. Each is cached by codegen.cached_result, keyed by its name, its inputs, theory/,
+    numerics/, derivations/ and the libraries' versions (off with --no-cache)."""
+    from rayleigh_walker.numerics.studies import memory
+
+    def figure(draw):
+        def compute() -> dict:
+            with tempfile.TemporaryDirectory() as scratch:
+                draw(scratch)
+                return {f: base64.b64encode(Path(scratch, f).read_bytes()).decode() for f in sorted(os.listdir(scratch))}
+        return compute
+    out = {f"claim {c.id}": ({}, (lambda c=c: ledger_claims.evaluate(c))) for c in claims}
+    out["equations.tex"] = ({}, lambda: latex.document(all_equations()))
+    out |= {f"beyond {b}": ({}, fn) for b, fn in beyond.items()}
+    out |= {f"figure {n}": (_figure_inputs(), figure(fn)) for n, fn in FIGURES.items()}
+    out["onebounce_memory.json"] = ({"jobs": json.loads(json.dumps(MEMORY_JOBS))},
+                                    lambda: memory.table(MEMORY_JOBS))
+    return out
+
+
+def _all_cached(entries: dict) -> bool:
+    return all(codegen.has_result(name, inputs, SOURCES) for name, (inputs, _) in entries.items())
+
+
+def _cached(entries: dict, name: str):
+    inputs, compute = entries[name]
+    return codegen.cached_result(name, inputs, compute, sources=SOURCES)[0]
+
+
 #: the ledgers whose claims wait for runs started ahead (the one-bounce runs, the path-memory runs)
 AHEAD_LEDGERS = (ledger_onebounce.__name__, ledger_pathmemory.__name__)
 
@@ -136,35 +181,37 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
     later = [c for c in claims if c.run.__module__ in AHEAD_LEDGERS]
     first = [c for c in claims if c not in later]
     pdf = with_pdf and pdflatex_available()
-    beyond = list(ledger.load_beyond())
+    beyond = ledger.load_beyond()
+    entries = _entries(claims, beyond)
     names = ([f"claim {c.id}" for c in first] + ["equations.tex"] + (["equations.pdf"] if pdf else [])
              + [f"claim {c.id}" for c in later] + [f"beyond {b}" for b in beyond]
              + [f"figure {n}" for n in FIGURES] + ["onebounce_memory.json"])
     tmp = tempfile.mkdtemp(prefix=".rw-report-", dir=parent)
     from rayleigh_walker.numerics.studies import memory
-    memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
-    ledger_pathmemory.start_ahead()          # the path-memory runs (calibrated path, orbit map, transient) too
+    if not _all_cached(entries):                 # else nothing waits for them
+        memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
+        ledger_pathmemory.start_ahead()          # the path-memory runs (calibrated path, orbit map, transient) too
     try:
         with progress.stages(names, "reproduce") as say:
             done = {}
             for c in first:
                 say(f"claim {c.id}")
-                done[c.id] = ledger_claims.evaluate(c)
+                done[c.id] = _cached(entries, f"claim {c.id}")
             say("equations.tex")
             tex = os.path.join(tmp, "equations.tex")
             with open(tex, "w") as f:
-                f.write(latex.document(all_equations()))
+                f.write(_cached(entries, "equations.tex"))
             if pdf:
                 say("equations.pdf")
                 compile_pdf(tex)
             for c in later:
                 say(f"claim {c.id}")
-                done[c.id] = ledger_claims.evaluate(c)
+                done[c.id] = _cached(entries, f"claim {c.id}")
             rows = [done[c.id] for c in claims]
             extra = []
-            for name, fn in ledger.load_beyond().items():
+            for name in beyond:
                 say(f"beyond {name}")
-                extra += fn()
+                extra += _cached(entries, f"beyond {name}")
             report = {"policy": verdicts.POLICY, "claims": rows, "beyond_the_paper": extra}
             with open(os.path.join(tmp, "report.json"), "w") as f:
                 json.dump(report, f, indent=2)
@@ -174,12 +221,13 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
                 f.write(findings(report))
             fig_dir = os.path.join(tmp, "figures")
             os.makedirs(fig_dir)
-            for name, fn in FIGURES.items():
+            for name in FIGURES:
                 say(f"figure {name}")
-                fn(fig_dir)
+                for f, data in _cached(entries, f"figure {name}").items():
+                    Path(fig_dir, f).write_bytes(base64.b64decode(data))
             say("onebounce_memory.json")
             with open(os.path.join(tmp, "onebounce_memory.json"), "w") as f:
-                json.dump(memory.table(MEMORY_JOBS), f, indent=2)
+                json.dump(_cached(entries, "onebounce_memory.json"), f, indent=2)
         _move_into_place(tmp, target)
     finally:
         memory.cancel_background()

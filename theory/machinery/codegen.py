@@ -251,14 +251,39 @@ def clear_memory() -> None:
 
 # --- cached results of computations -----------------------------------------------------------------
 
+#: {(folder, ((file, mtime_ns, size), ...)): digest}: each folder hashed once per process while its files stay put
+_DIGESTS: dict = {}
+
+
 def _sources_digest(folders) -> str:
     h = hashlib.sha256()
     for folder in folders:
         folder = Path(folder)
-        for p in sorted(folder.rglob("*.py")):
-            h.update(p.relative_to(folder).as_posix().encode())
-            h.update(p.read_bytes())
+        files = sorted(folder.rglob("*.py"))
+        stamp = (str(folder), tuple((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in files))
+        if stamp not in _DIGESTS:
+            f = hashlib.sha256()
+            for p in files:
+                f.update(p.relative_to(folder).as_posix().encode())
+                f.update(p.read_bytes())
+            _DIGESTS[stamp] = f.hexdigest()
+        h.update(_DIGESTS[stamp].encode())
     return h.hexdigest()
+
+
+def _result_path(name: str, inputs: dict, sources) -> Path:
+    body = json.dumps({"name": name, "inputs": inputs, "version": toolkit_version(),
+                       "sources": _sources_digest(sources)}, sort_keys=True)
+    return _folder() / "results" / (hashlib.sha256(body.encode()).hexdigest() + ".json")
+
+
+def has_result(name: str, inputs: dict, sources=()) -> bool:
+    """True where cached_result(name, inputs, ..., sources) would be answered from the cache (it is on, and an
+    entry made by the same code is there and passes its digest)."""
+    if not enabled():
+        return False
+    entry = _read(_result_path(name, inputs, sources))
+    return entry is not None and entry.get("name") == name
 
 
 def cached_result(name: str, inputs: dict, compute: Callable, sources=()):
@@ -269,9 +294,7 @@ def cached_result(name: str, inputs: dict, compute: Callable, sources=()):
     cache (`enabled()`). Returns (data, hit)."""
     if not enabled():
         return compute(), False
-    body = json.dumps({"name": name, "inputs": inputs, "version": toolkit_version(),
-                       "sources": _sources_digest(sources)}, sort_keys=True)
-    path = _folder() / "results" / (hashlib.sha256(body.encode()).hexdigest() + ".json")
+    path = _result_path(name, inputs, sources)
     entry = _read(path)
     if entry is not None and entry.get("name") == name:
         return entry["data"], True
