@@ -61,6 +61,40 @@ def parse_start(text: str):
     raise ParameterError(f"start={text!r}: allowed: orbit:K (K = 1, 2, ...: analyze's list) or still")
 
 
+def resolve_start(cm, values: dict, start: str = "orbit:1", position=(0.0, 0.0), velocity=(0.0, 0.0),
+                  kick: float = 0.0, max_radius: float | None = None, orbit: tuple | None = None) -> dict:
+    """The start options checked and resolved (see the module docstring): {"r_max" (max-radius, else the model's
+    search radius), "orbit": (sense, radius, speed) of orbit:K or None, "position", "velocity" (a still start),
+    "kick"}; ParameterError where the start, or the kicked position, lies outside max-radius. orbit: the start's
+    (sense, radius, speed) where the caller found it already."""
+    from rayleigh_walker.numerics.methods import memory_orbits as MO
+    r_max, _ = MO.search_radius(cm, values, max_radius)
+    kind, k = parse_start(start)
+    kick = finite_real("kick", kick)
+    out = {"r_max": r_max, "orbit": None, "position": None, "velocity": None, "kick": kick}
+    if kind == "orbit":
+        out["orbit"] = tuple(orbit) if orbit else start_orbit(cm, values, k, r_max)
+        at = out["orbit"][1]
+    else:
+        out["position"] = pos = tuple(finite_real("position", v) for v in position)
+        out["velocity"] = tuple(finite_real("velocity", v) for v in velocity)
+        at = math.hypot(*pos)
+        if at >= r_max:
+            raise ParameterError(f"position={pos}: at radius {at:.6g}; allowed: inside max-radius {r_max:.6g}")
+    if at * abs(1 + kick) >= r_max:
+        raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
+    return out
+
+
+def initial_state(system, st: dict):
+    """The state at t = 0 of a mode system (numerics.methods.modes or .bessel: both have on_orbit and still) from a
+    resolved start (resolve_start), the position times 1 + kick."""
+    s0 = system.on_orbit(*st["orbit"][1:], st["orbit"][0]) if st["orbit"] else system.still(st["position"],
+                                                                                              st["velocity"])
+    s0[:2] *= 1 + st["kick"]
+    return s0
+
+
 def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.0), velocity=(0.0, 0.0),
         kick: float = 0.0, max_radius: float | None = None, method: str = "auto", rtol: float = 1e-10,
         samples_per_second: float = 10.0, progress=None, backend: str = "auto",
@@ -81,47 +115,35 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
     n = int(math.ceil(t_max * sps))
     if n > 10**8:
         raise ParameterError(f"samples-per-second={sps!r}: {n} samples over t-max; allowed: at most 1e8 samples")
-    from rayleigh_walker.numerics.methods import memory_orbits as MO
-    r_max, _ = MO.search_radius(cm, values, max_radius)
-    kind, k = parse_start(start)
-    meta = {"model": cm.name, "parameters": values, "units": cm.units, "start": start, "kick": kick,
-            "t_max": t_max, "toolkit_version": toolkit_version()}
     if method not in ("auto", "modes", "history"):
         raise ParameterError(f"method={method!r}: allowed: auto, modes, history")
+    st = resolve_start(cm, values, start, position, velocity, kick, max_radius, orbit)
+    r_max = st["r_max"]
+    meta = {"model": cm.name, "parameters": values, "units": cm.units, "start": start, "kick": kick,
+            "t_max": t_max, "toolkit_version": toolkit_version()}
     if method == "auto":
         modes_info = cm.wave_modes()
         method = "modes" if modes_info["applies"] else "history"
         meta["method_reason"] = ("the integrand is c grad J_0(k |x - x_s|): the mode form applies" if
                                  modes_info["applies"] else f"no mode form ({modes_info['reason']})")
-    if kind == "orbit":
-        sense, radius, speed = orbit if orbit else start_orbit(cm, values, k, r_max)
-        meta["orbit"] = {"sense": sense, "radius": radius, "speed": speed}
-    else:
-        pos = tuple(finite_real("position", v) for v in position)
-        vel = tuple(finite_real("velocity", v) for v in velocity)
-        if math.hypot(*pos) >= r_max:
-            raise ParameterError(f"position={pos}: at radius {math.hypot(*pos):.6g}; allowed: inside max-radius "
-                                 f"{r_max:.6g}")
-    if (radius if kind == "orbit" else math.hypot(*pos)) * abs(1 + kick) >= r_max:
-        raise ParameterError(f"kick={kick!r}: the kicked position lies outside max-radius {r_max:.6g}")
+    if st["orbit"]:
+        meta["orbit"] = dict(zip(("sense", "radius", "speed"), st["orbit"]))
     if method == "modes":
         from rayleigh_walker.numerics.methods.modes import ModeSystem, jax_available
         ms = ModeSystem(cm, values, r_max)
-        s0 = ms.on_orbit(radius, speed, sense) if kind == "orbit" else ms.still(pos, vel)
-        s0[:2] *= 1 + kick
+        s0 = initial_state(ms, st)
         if backend == "auto":
             backend = "jax" if jax_available() else "scipy"
         tr = ms.run(s0, t_max, rtol=rtol, samples=n, progress=progress, backend=backend)
         meta |= tr.meta | {"memory_time": 1 / ms.alpha}
-        t, st = tr.t, tr.states
+        t, states = tr.t, tr.states
         extra = {"amplitude_t": tr.amplitude_t, "amplitudes": tr.amplitudes}
     else:
-        start_state = None if kind == "orbit" else (*pos, *vel)
-        t, st, info = _history(cm, values, (sense, radius, speed) if kind == "orbit" else None, start_state, kick,
-                               t_max, n, r_max, progress)
+        start_state = None if st["orbit"] else (*st["position"], *st["velocity"])
+        t, states, info = _history(cm, values, st["orbit"], start_state, kick, t_max, n, r_max, progress)
         meta |= info
         extra = {}
-    arrays = {"t": t, "x": st[0], "y": st[1], "vx": st[2], "vy": st[3], **extra}
+    arrays = {"t": t, "x": states[0], "y": states[1], "vx": states[2], "vy": states[3], **extra}
     return arrays, meta
 
 

@@ -4,13 +4,14 @@ from __future__ import annotations
 import argparse
 import json
 
-from rayleigh_walker.derivations.commands.common import (assignments, check_output_file, compiled_model, count,
-                                                         model_options, model_source, set_option)
+from rayleigh_walker.derivations.commands.common import (START_HELP, assignments, check_output_file, compiled_model,
+                                                         count, model_options, model_source, set_option,
+                                                         start_args, start_options)
 
 NAME = "trajectory"
 SWEEP = True
 
-TRAJECTORY_HELP = """A trajectory of a memory model, long enough for the statistics the experiments study.
+TRAJECTORY_HELP = f"""A trajectory of a memory model, long enough for the statistics the experiments study.
 
 method auto (default): modes where the mode form applies, else history; meta.method says which ran, and
 meta.method_reason why.
@@ -27,9 +28,7 @@ method history: any memory model (any integrand and weight): RK4 at a fixed step
 (numerics.methods.history; order 4, no error control: the step resolves the memory time, the local rates and
 the orbit), from an orbit or a still start; the independent reference of modes. Its cost grows with the memory.
 
-starts: orbit:K, the K-th orbit of `analyze`'s list for these parameters (1-based: sense +1 first, then -1,
-each ascending in radius), at angle 0 with its exact past; still, a drop at --position and --velocity on a
-calm bath (no past). --kick EPS multiplies the position at t = 0 by 1 + EPS.
+{START_HELP}
 
 units: the model's own (SI for the path memory: m, s); sense +1 counter-clockwise.
 output: --out FILE.npz with arrays t, x, y, vx, vy (--samples-per-second, default 10 per unit of time) and meta
@@ -44,14 +43,7 @@ def add_parser(sub):
     model_options(t)
     set_option(t, "a parameter value (repeat for several); the rest keep the model's defaults")
     t.add_argument("--t-max", type=float, required=True, metavar="T", help="duration, in the model's time unit, > 0")
-    t.add_argument("--start", default="orbit:1", metavar="orbit:K|still", help="orbit:K (default orbit:1) or still")
-    t.add_argument("--position", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"),
-                   help="with --start still: the position at t = 0 (default 0 0)")
-    t.add_argument("--velocity", type=float, nargs=2, default=(0.0, 0.0), metavar=("VX", "VY"),
-                   help="with --start still: the velocity at t = 0 (default 0 0)")
-    t.add_argument("--kick", type=float, default=0.0, metavar="EPS", help="position at t = 0 times 1 + EPS (default 0)")
-    t.add_argument("--max-radius", type=float, metavar="R",
-                   help="the disc the drop must stay in, > 0 (default: the model's search radius)")
+    start_options(t)
     t.add_argument("--method", choices=("auto", "modes", "history"), default="auto",
                    help="auto (default: modes where the mode form applies, else history), modes or history")
     t.add_argument("--backend", choices=("auto", "scipy", "jax"), default="auto",
@@ -82,13 +74,13 @@ def run(args) -> int:
     given = assignments(args.set)
     cm = compiled_model(args)
     cm.values(**given)
-    options = dict(t_max=args.t_max, start=args.start, position=args.position, velocity=args.velocity,
-                   max_radius=args.max_radius, method=args.method, rtol=args.rtol,
-                   samples_per_second=args.samples_per_second, backend=args.backend)
+    options = dict(t_max=args.t_max, method=args.method, rtol=args.rtol, samples_per_second=args.samples_per_second,
+                   backend=args.backend, **start_args(args))
+    kick = options.pop("kick")
     if args.ensemble:
         from rayleigh_walker.theory.machinery.validation import finite_real
         spread = finite_real("kick-spread", args.kick_spread)
-        kicks = TJ.ensemble_kicks(args.kick, spread, args.ensemble)
+        kicks = TJ.ensemble_kicks(kick, spread, args.ensemble)
         TJ.parse_start(args.start)
         model = model_source(args)
         with counter("ensemble", len(kicks)) as tick:
@@ -99,7 +91,7 @@ def run(args) -> int:
             print(f"{len(metas)} trajectories -> {metas[0]['file']} ... {metas[-1]['file']}")
         return 0
     with counter("trajectory", 50) as tick:
-        arrays, meta = TJ.run(cm, given, kick=args.kick, progress=tick, **options)
+        arrays, meta = TJ.run(cm, given, kick=kick, progress=tick, **options)
     TJ.write_npz(args.out, arrays, meta)
     if args.json:
         print(json.dumps(meta, indent=2))

@@ -200,28 +200,40 @@ class BesselSystem:
         return G
 
     def jacobian(self, s) -> np.ndarray:
-        """Df at the state s: the derivative of `rhs`, assembled from the generated derivatives (the force's
-        and the drives' in x, y; the local acceleration's; the force is linear in the amplitudes)."""
+        """Df at the state s: the derivative of `rhs` (`tangent` applied to the identity)."""
+        return self.tangent(s, np.eye(self.size))
+
+    def tangent(self, s, V) -> np.ndarray:
+        """Df(s) V for tangent vectors V (size,) or (size, K), without forming Df: assembled from the generated
+        derivatives (the force's and the drives' in x, y; the local acceleration's; the force is linear in the
+        amplitudes, and each amplitude depends on its own value and on the position only), at a cost of O(size K)
+        besides one evaluation of those derivatives. The exact variational equations are V' = tangent(s, V)."""
         x, y, vx, vy = s[0], s[1], s[2], s[3]
         C, S = self.split(s)
         N, n, one, zero = self.N, self.n, np.ones(self.N + 1), np.zeros(self.N + 1)
-        J = np.zeros((self.size, self.size))
-        J[0, 2] = J[1, 3] = 1.0
-        J[2:4, :4] = np.array(self.info["local_jacobian"](x, y, vx, vy, *self.p), float).reshape(2, 4)
+        V = np.asarray(V, float)
+        out = np.empty_like(V)
+        out[0], out[1] = V[2], V[3]
+        local = np.array(self.info["local_jacobian"](x, y, vx, vy, *self.p), float).reshape(2, 4)
         fj = np.array([np.broadcast_to(e, n.shape) for e in
                        self.info["force_jacobian"](n, x, y, C.sum(axis=0), S.sum(axis=0), self.k)]).sum(axis=1)
-        J[2:4, :2] += self.c * fj.reshape(2, 2)
-        by_C = self.c * np.array(self.info["force"](n, x, y, one, zero, self.k), float)        # (2, N + 1)
-        by_S = self.c * np.array(self.info["force"](n, x, y, zero, one, self.k), float)
+        head = local @ V[:4] + (self.c * fj.reshape(2, 2)) @ V[:2]
+        # the force is linear in the amplitudes: its coefficients from the drives of the orders -1..N+1, once
+        P, Q = self.info["drive"](self._orders, x, y, self.k)
+        by_C, by_S = (self.c * np.array([np.broadcast_to(e, n.shape) for e in self.info["force_drives"](
+            self._eps, a, b, P[:-2], Q[:-2], P[2:], Q[2:], self.k)]) for a, b in ((one, zero), (zero, one)))
         dP = np.array([np.broadcast_to(e, n.shape) for e in self.info["drive_jacobian"](n, x, y, self.k)])
+        wide = V.ndim == 2
+        vx_, vy_ = (V[0][None, :], V[1][None, :]) if wide else (V[0], V[1])
         for i, (a, cw) in enumerate(zip(self.alphas, self.coefs)):
             base = 4 + i * (2 * N + 1)
             cols_C, cols_S = base + n, base + N + n[1:]
-            J[2:4, cols_C], J[2:4, cols_S] = by_C, by_S[:, 1:]
-            J[cols_C, 0], J[cols_C, 1] = cw * dP[0], cw * dP[1]
-            J[cols_S, 0], J[cols_S, 1] = cw * dP[2][1:], cw * dP[3][1:]
-            J[cols_C, cols_C] = J[cols_S, cols_S] = -a
-        return J
+            head = head + by_C @ V[cols_C] + by_S[:, 1:] @ V[cols_S]
+            dC0, dC1, dS0, dS1 = ((cw * d)[:, None] if wide else cw * d for d in (dP[0], dP[1], dP[2][1:], dP[3][1:]))
+            out[cols_C] = dC0 * vx_ + dC1 * vy_ - a * V[cols_C]
+            out[cols_S] = dS0 * vx_ + dS1 * vy_ - a * V[cols_S]
+        out[2:4] = head
+        return out
 
     def circle_balances(self, radius, speed, sense: int) -> tuple[np.ndarray, np.ndarray]:
         """(radial, tangential) balances of circles (radius, speed) of one sense (arrays, broadcast; every radius
