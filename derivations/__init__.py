@@ -1,5 +1,6 @@
 """Theory and numerics composed: the CLI (`cli`), `analyze` (`analysis`), branches of orbits (`branches`),
-trajectories of memory models and their statistics (`trajectories`),
+trajectories of memory models and their statistics (`trajectories`), their Lyapunov exponents and orbit
+diagrams (`chaos`),
 progress on stderr (`progress`),
 the claims ledger (`ledger/`), the report and its figures (`report/`), and one derivation script per
 derivation (`scripts/`, `python -m rayleigh_walker.derivations.scripts.NAME`).

@@ -43,6 +43,8 @@ NAMES = (
     "onset",
     "trajectory",
     "statistics",
+    "lyapunov",
+    "orbit_diagram",
 )
 
 MODULES = tuple(import_module(f"{__name__}.{name}") for name in NAMES)

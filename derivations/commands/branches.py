@@ -2,10 +2,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 
-from rayleigh_walker.derivations.commands.common import (atomic_figure, model_options, set_option, sweep_inputs,
-                                                         varied)
+from rayleigh_walker.derivations.commands.common import (figure_then_json, model_options, set_option, sweep_inputs,
+                                                         varied, vary_text)
 
 NAME = "branches"
 SWEEP = True
@@ -51,14 +50,10 @@ def run(args) -> int:
     cm.values(**given)
     with counter("branches", vary[3], "value") as tick:
         res = BR.branches(source, vary, given, args.max_radius, progress=tick)
-    if args.plot:
-        atomic_figure("--plot", args.plot, lambda tmp: BR.plot(res, tmp, cm.units))
-    if args.json:
-        print(json.dumps(res, indent=2))
+    if figure_then_json(args, res, lambda tmp: BR.plot(res, tmp, cm.units)):
         return 0
     v = res["vary"]
-    print(f"{res['model']}: {len(res['branches'])} branch(es) over {v['name']} in [{v['lo']:g}, {v['hi']:g}] "
-          f"({v['n']} values)")
+    print(f"{res['model']}: {len(res['branches'])} branch(es) over {vary_text(res)}")
     for br in res["branches"]:
         pts = br["points"]
         kinds = sorted({p["kind"] for p in pts})

@@ -286,6 +286,32 @@ def atomic_write(option: str, path: str, text: str) -> None:
     _replace_atomically(option, path, write)
 
 
+def figure_then_json(args, result: dict, draw) -> bool:
+    """The end of a command with --plot and --json: the figure drawn by draw(tmp) (atomic_figure) where --plot
+    asks, then the result printed as JSON where --json asks; True where it was (the summary is not printed)."""
+    import json
+    if args.plot:
+        atomic_figure("--plot", args.plot, draw)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    return bool(args.json)
+
+
+def vary_text(result: dict) -> str:
+    """'NAME in [LO, HI] (N values)' of a sweep's result (its "vary")."""
+    v = result["vary"]
+    return f"{v['name']} in [{v['lo']:g}, {v['hi']:g}] ({v['n']} values)"
+
+
+def memory_run_options(parser, set_help: str = "a parameter value (repeat for several); the rest keep the model's "
+                                                "defaults") -> None:
+    """--model/--model-file, --set and --t-max T of a command that runs a memory model's trajectory."""
+    model_options(parser)
+    set_option(parser, set_help)
+    parser.add_argument("--t-max", type=float, required=True, metavar="T",
+                        help="duration, in the model's time unit, > 0")
+
+
 def atomic_figure(option: str, path: str, draw) -> None:
     """draw(tmp) saves a PNG figure to a temporary path beside path, then it is renamed: no half-written figure."""
     def write(fd, tmp):

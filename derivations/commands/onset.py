@@ -2,9 +2,8 @@
 from __future__ import annotations
 
 import argparse
-import json
 
-from rayleigh_walker.derivations.commands.common import (atomic_figure, model_options, set_option, sweep_inputs,
+from rayleigh_walker.derivations.commands.common import (figure_then_json, model_options, set_option, sweep_inputs,
                                                          varied)
 
 NAME = "onset"
@@ -76,10 +75,7 @@ def run(args) -> int:
     tasks = (vary[3] if vary else 1) * (2 if cm.chiral else 1)
     with counter("onset", tasks, "task") as tick:
         res = OS.onset(source, memory, given, vary, args.max_radius, progress=tick)
-    if args.plot:
-        atomic_figure("--plot", args.plot, lambda tmp: OS.plot(res, tmp, cm, given))
-    if args.json:
-        print(json.dumps(res, indent=2))
+    if figure_then_json(args, res, lambda tmp: OS.plot(res, tmp, cm, given)):
         return 0
     m = res["memory"]
     print(f"{res['model']}: {len(res['points'])} change(s) of stability in {m['name']} in [{m['lo']:g}, {m['hi']:g}]")

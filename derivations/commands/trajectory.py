@@ -5,8 +5,8 @@ import argparse
 import json
 
 from rayleigh_walker.derivations.commands.common import (START_HELP, assignments, check_output_file, compiled_model,
-                                                         count, model_options, model_source, set_option,
-                                                         start_args, start_options)
+                                                         count, memory_run_options, model_source, start_args,
+                                                         start_options)
 
 NAME = "trajectory"
 SWEEP = True
@@ -40,9 +40,7 @@ with integration_seconds (the integrator's own time, set-up excluded). Nothing i
 def add_parser(sub):
     t = sub.add_parser("trajectory", help="a long trajectory of a memory model (mode form: diffrax or DOP853)",
                        formatter_class=argparse.RawDescriptionHelpFormatter, description=TRAJECTORY_HELP)
-    model_options(t)
-    set_option(t, "a parameter value (repeat for several); the rest keep the model's defaults")
-    t.add_argument("--t-max", type=float, required=True, metavar="T", help="duration, in the model's time unit, > 0")
+    memory_run_options(t)
     start_options(t)
     t.add_argument("--method", choices=("auto", "modes", "history"), default="auto",
                    help="auto (default: modes where the mode form applies, else history), modes or history")

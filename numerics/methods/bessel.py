@@ -215,14 +215,20 @@ class BesselSystem:
         out = np.empty_like(V)
         out[0], out[1] = V[2], V[3]
         local = np.array(self.info["local_jacobian"](x, y, vx, vy, *self.p), float).reshape(2, 4)
-        fj = np.array([np.broadcast_to(e, n.shape) for e in
-                       self.info["force_jacobian"](n, x, y, C.sum(axis=0), S.sum(axis=0), self.k)]).sum(axis=1)
-        head = local @ V[:4] + (self.c * fj.reshape(2, 2)) @ V[:2]
-        # the force is linear in the amplitudes: its coefficients from the drives of the orders -1..N+1, once
+        # the force is linear in the amplitudes and in the drives of the orders n -+ 1 (force_drives): its
+        # coefficients from the drives of the orders -1..N+1, and its derivative in x, y from theirs, each once
+        orders = self._orders.shape
         P, Q = self.info["drive"](self._orders, x, y, self.k)
-        by_C, by_S = (self.c * np.array([np.broadcast_to(e, n.shape) for e in self.info["force_drives"](
-            self._eps, a, b, P[:-2], Q[:-2], P[2:], Q[2:], self.k)]) for a, b in ((one, zero), (zero, one)))
-        dP = np.array([np.broadcast_to(e, n.shape) for e in self.info["drive_jacobian"](n, x, y, self.k)])
+        dP = np.array([np.broadcast_to(e, orders) for e in self.info["drive_jacobian"](self._orders, x, y, self.k)])
+
+        def force(Cn, Sn, P, Q):
+            return np.array([np.broadcast_to(e, n.shape) for e in self.info["force_drives"](
+                self._eps, Cn, Sn, P[:-2], Q[:-2], P[2:], Q[2:], self.k)])
+        by_C, by_S = self.c * force(one, zero, P, Q), self.c * force(zero, one, P, Q)
+        Cs, Ss = C.sum(axis=0), S.sum(axis=0)
+        fj = np.array([force(Cs, Ss, dP[0], dP[2]).sum(axis=1), force(Cs, Ss, dP[1], dP[3]).sum(axis=1)]).T
+        head = local @ V[:4] + (self.c * fj) @ V[:2]
+        dP = dP[:, 1:-1]
         wide = V.ndim == 2
         vx_, vy_ = (V[0][None, :], V[1][None, :]) if wide else (V[0], V[1])
         for i, (a, cw) in enumerate(zip(self.alphas, self.coefs)):

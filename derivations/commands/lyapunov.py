@@ -1,0 +1,89 @@
+"""`rayleigh-walker lyapunov`: the first Lyapunov exponents of a memory model's trajectory (Benettin's method)."""
+from __future__ import annotations
+
+import argparse
+
+from rayleigh_walker.derivations.commands.common import (START_HELP, check_output_file, count, figure_then_json,
+                                                         memory_run_options, start_args, start_options)
+
+NAME = "lyapunov"
+SWEEP = False
+
+LYAPUNOV_HELP = f"""The first K Lyapunov exponents of a memory model's trajectory, by Benettin's method.
+
+method: the Bessel mode form of the memory (where the integrand is c grad J_0(k |x - x_s|) under a sum of
+exponentials: the path memory in any potential or frame), an ODE of 4 + m (2N + 1) states (N Bessel orders chosen
+for --max-radius, as `trajectory` chooses its directions), with K tangent vectors advanced by its exact variational
+equations (the Jacobian's products from the SymPy-generated derivatives), all together by scipy's DOP853 at
+--rtol. Every `interval` the vectors are re-orthonormalised by QR; after --skip the logarithms of R's diagonal are
+summed. The interval is chosen from the local rates: ln(1000) over the largest |Re| of the Jacobian's eigenvalues at
+the start (no vector outgrows another by more than 1000 in one interval), at most (t-max - skip)/40; meta says how.
+The tangents are measured in the state's own scale (R_max, the speed, |c_i|/alpha_i of the amplitudes).
+
+trivial exponents: the time shift (tangent f(z)) and the rotation (tangent G z) have exponent 0; each is found as
+the index j at which its direction enters the span of the first j Lyapunov vectors (|cos| of the principal
+angle > 0.99, the alignment) and named in "trivial" (on a circular orbit the two are one direction). lambda_max:
+the largest exponent not among them.
+convergence: "running", the running estimate at each re-orthonormalisation (at most 400 rows), and "spread", the
+standard deviation of the estimates over 10 equal blocks after skip over sqrt(10) (the standard error).
+kaplan_yorke: j + (lambda_1 + .. + lambda_j)/|lambda_(j+1)| of the exponents computed (trivial ones as 0); null
+where their sum is >= 0 (the dimension is at least K: ask for more).
+
+{START_HELP}
+
+units: the model's own (SI for the path memory: m, s); exponents in its inverse time unit (1/s), descending.
+output (--json): {{"model", "parameters", "units", "exponents", "trivial": [{{"index", "symmetry", "alignment",
+  "exponent"}}], "lambda_max", "spread", "kaplan_yorke", "t_max", "skip", "interval", "running": {{"t",
+  "exponents"}}, "meta"}}; index counts from 0 in exponents.
+--plot FILE: the running estimates against time (the trivial ones dashed).
+
+example:
+  rayleigh-walker lyapunov --model path-memory --set Me=100 --t-max 200 --skip 20 --kick 0.01 --plot lyap.png
+"""
+
+
+def add_parser(sub):
+    ly = sub.add_parser("lyapunov", help="Lyapunov exponents of a memory model's trajectory (Benettin, exact tangents)",
+                        formatter_class=argparse.RawDescriptionHelpFormatter, description=LYAPUNOV_HELP)
+    memory_run_options(ly)
+    ly.add_argument("--skip", type=float, default=None, metavar="T0",
+                    help="the transient left out of the exponents (the state's and the tangent vectors' own), "
+                         "0 <= T0 < T (default T/10)")
+    start_options(ly)
+    ly.add_argument("--count", type=count("count"), default=3, metavar="K",
+                    help="the exponents computed, 1 <= K <= the state's dimension (default 3)")
+    ly.add_argument("--rtol", type=float, default=1e-9, metavar="R",
+                    help="DOP853's relative tolerance on the state and the tangents, 1e-13 to 1e-3 (default 1e-9)")
+    ly.add_argument("--seed", type=count("seed", lo=0), default=0, metavar="S",
+                    help="the initial tangent vectors: QR of a Gaussian matrix of numpy's default_rng(S) (default 0)")
+    ly.add_argument("--json", action="store_true", help="print JSON (see above)")
+    ly.add_argument("--plot", metavar="FILE", help="write the running estimates (PNG)")
+    return ly
+
+
+def run(args) -> int:
+    from rayleigh_walker.derivations import chaos as CH
+    from rayleigh_walker.derivations.commands.common import assignments, compiled_model
+    from rayleigh_walker.derivations.progress import counter
+    skip = args.t_max / 10 if args.skip is None else args.skip
+    CH.check_times(args.t_max, skip)
+    if args.plot:
+        check_output_file("--plot", args.plot)
+    given = assignments(args.set)
+    cm = compiled_model(args)
+    with counter("lyapunov", 100, "%") as tick:
+        res, _ = CH.run(cm, given, args.t_max, skip, args.count, args.rtol, args.seed,
+                        progress=tick and (lambda done, total: tick(done * 100 // total, 100)), **start_args(args))
+    if figure_then_json(args, res, lambda tmp: CH.plot_running(res, tmp)):
+        return 0
+    names = {d["index"]: d["symmetry"] for d in res["trivial"]}
+    print(f"{res['model']}: {len(res['exponents'])} Lyapunov exponent(s) over t in [{res['skip']:g}, {res['t_max']:g}] "
+          f"(interval {res['interval']:.4g}; model units: 1/time)")
+    for i, (e, s) in enumerate(zip(res["exponents"], res["spread"])):
+        print(f"  lambda_{i + 1} = {e: .6g} +- {s:.2g}" + (f"  ({names[i]}: trivial)" if i in names else ""))
+    ky = res["kaplan_yorke"]
+    print(f"  lambda_max (non-trivial) = {res['lambda_max']:.6g}" if res["lambda_max"] is not None else
+          "  every exponent computed is trivial")
+    print(f"  Kaplan-Yorke dimension: {ky:.4g}" if ky is not None else
+          f"  Kaplan-Yorke dimension: >= {len(res['exponents'])} (the sum is >= 0: ask for more with --count)")
+    return 0

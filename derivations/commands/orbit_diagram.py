@@ -1,0 +1,73 @@
+"""`rayleigh-walker orbit-diagram`: the local maxima of r against one parameter (the route to chaos), with lambda_max."""
+from __future__ import annotations
+
+import argparse
+
+from rayleigh_walker.derivations.commands.common import (START_HELP, figure_then_json, memory_run_options, start_args,
+                                                         start_options, sweep_inputs, varied, vary_text)
+
+NAME = "orbit-diagram"
+SWEEP = True
+
+ORBIT_DIAGRAM_HELP = f"""The orbit diagram of a memory model: the local maxima of the radius against one parameter.
+
+At each of N values of the varied parameter (LO and HI included, linearly spaced) one trajectory is run from the
+start options, by the Bessel mode form of the memory (as `lyapunov`: scipy's DOP853 at --rtol, N Bessel orders
+chosen for --max-radius), each value a task of one map (--workers, --scheduler); the result does not depend on
+where they ran. The local maxima of r after --skip are the zeros of r r' = x v_x + y v_y where it decreases,
+located by scipy's root finding on the integrator's dense output (not on samples). distinct: the number of
+different maxima (two closer than 1e-4 of the largest are one): 1 on a circle or a periodic oval, a few on a
+periodic orbit with several lobes, about as many as there are maxima on a chaotic or quasi-periodic one.
+--lyapunov: at each value the same run carries 3 tangent vectors (Benettin's method, as `lyapunov`), and
+lambda_max is the largest exponent that is not a symmetry's (the time shift's, the rotation's); null without.
+
+{START_HELP} The start is resolved at each value (orbit:K is the K-th orbit there).
+
+units: the model's own (SI for the path memory: m, s); lambda_max in its inverse time unit.
+output (--json): {{"model", "vary": {{"name", "lo", "hi", "n"}}, "parameters", "values", "t_max", "skip",
+  "lyapunov", "points": [{{"value", "r_maxima", "distinct", "lambda_max"}}]}}.
+--plot FILE: the maxima against the parameter; with --lyapunov, lambda_max below it on the same axis.
+
+example:
+  rayleigh-walker orbit-diagram --model path-memory --vary Me=15:100:32 --t-max 200 --skip 100 --kick 0.01 \\
+      --lyapunov --plot diagram.png --workers 2
+"""
+
+
+def add_parser(sub):
+    o = sub.add_parser("orbit-diagram", help="local maxima of r against one parameter (the route to chaos)",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, description=ORBIT_DIAGRAM_HELP)
+    memory_run_options(o, "another parameter's value (repeat for several); the rest keep the model's defaults")
+    o.add_argument("--vary", required=True, metavar="NAME=LO:HI:N",
+                   help="the parameter varied, from LO to HI (LO < HI) at N values, 2 <= N <= 10^4")
+    o.add_argument("--skip", type=float, required=True, metavar="T0",
+                   help="the transient left out: maxima (and exponents) after T0, 0 <= T0 < T")
+    start_options(o)
+    o.add_argument("--lyapunov", action="store_true", help="lambda_max at each value too (about 4 times the cost)")
+    o.add_argument("--rtol", type=float, default=1e-9, metavar="R",
+                   help="DOP853's relative tolerance, 1e-13 to 1e-3 (default 1e-9)")
+    o.add_argument("--json", action="store_true", help="print JSON (see above)")
+    o.add_argument("--plot", metavar="FILE", help="write the figure (PNG)")
+    return o
+
+
+def run(args) -> int:
+    from rayleigh_walker.derivations import chaos as CH
+    from rayleigh_walker.derivations.progress import counter
+    CH.check_times(args.t_max, args.skip)
+    given, source, cm = sweep_inputs(args)
+    vary = varied(args.vary, cm, given)
+    cm.values(**given)
+    options = dict(t_max=args.t_max, skip=args.skip, rtol=args.rtol, lyapunov=args.lyapunov, **start_args(args))
+    with counter("orbit-diagram", vary[3], "value") as tick:
+        res = CH.orbit_diagram(source, vary, given, options, progress=tick)
+    if figure_then_json(args, res, lambda tmp: CH.plot_diagram(res, tmp, cm.units)):
+        return 0
+    name = res["vary"]["name"]
+    print(f"{res['model']}: orbit diagram over {vary_text(res)}, maxima of r after t = {res['skip']:g}")
+    for p in res["points"]:
+        lam = "" if p["lambda_max"] is None else f", lambda_max = {p['lambda_max']:.4g}"
+        r = p["r_maxima"]
+        span = f" in [{min(r):.5g}, {max(r):.5g}]" if r else ""
+        print(f"  {name} = {p['value']:.6g}: {len(r)} maxima{span}, {p['distinct']} distinct{lam}")
+    return 0
