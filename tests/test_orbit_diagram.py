@@ -1,0 +1,87 @@
+"""Orbit diagrams (derivations.chaos.orbit_diagram): the maxima of r on the dense output, the same JSON serially, on
+2 local workers and on a Dask LocalCluster, and the CLI's bad input."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+from rayleigh_walker.derivations import chaos as CH
+from rayleigh_walker.derivations import cli
+from rayleigh_walker.numerics.methods import parallel
+
+#: short runs at small orders: a circle (Me = 10, kicked: the maxima converge) and a wobbling orbit (Me = 40)
+SOURCE, VARY = ("builtin", "path-memory"), ("Me", 10.0, 40.0, 2)
+OPTIONS = dict(t_max=12.0, skip=4.0, rtol=1e-6, lyapunov=False, kick=0.01, max_radius=0.016)
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return CH.orbit_diagram(SOURCE, VARY, {}, OPTIONS, executor=None)
+
+
+def test_maxima_lie_on_the_trajectory_where_r_is_largest_nearby(serial):
+    """Each maximum is the largest r of the trajectory around it, to the integrator's accuracy, and lies after
+    skip; samples of the same run on a fine grid never exceed the located maxima by more than that."""
+    from rayleigh_walker.derivations import trajectories as TJ
+    from rayleigh_walker.numerics.methods.bessel import BesselSystem
+    from rayleigh_walker.theory import compiled
+    cm = compiled.builtin("path-memory")
+    values = cm.values(Me=10.0)         # stable: the two runs' different steps are not amplified
+    st = TJ.resolve_start(cm, values, kick=0.01, max_radius=0.016)
+    bs = BesselSystem(cm, values, 0.016)
+    tr = bs.run(TJ.initial_state(bs, st), OPTIONS["t_max"], rtol=1e-10, samples=60000)
+    r = np.hypot(tr.states[0], tr.states[1])
+    point = serial["points"][0]
+    assert point["value"] == 10.0 and len(point["r_maxima"]) >= 2
+    after = r[tr.t > OPTIONS["skip"]]
+    assert max(point["r_maxima"]) == pytest.approx(after.max(), rel=1e-5)
+    peaks = [i for i in range(1, after.size - 1) if after[i - 1] < after[i] >= after[i + 1]]
+    assert len(peaks) == len(point["r_maxima"])
+    assert np.allclose(sorted(after[peaks]), sorted(point["r_maxima"]), rtol=1e-5)
+    wobble = serial["points"][1]
+    assert wobble["value"] == 40.0 and wobble["distinct"] == len(wobble["r_maxima"]) > 2
+
+
+def test_the_json_is_the_same_serially_on_two_workers_and_on_dask(serial):
+    if os.environ.get("CI"):
+        import distributed
+    else:
+        distributed = pytest.importorskip("distributed")
+    want = json.loads(json.dumps(serial))
+    with parallel.executor_for(2) as ex:
+        assert json.loads(json.dumps(CH.orbit_diagram(SOURCE, VARY, {}, OPTIONS, executor=ex))) == want
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  silence_logs=40) as lc, distributed.Client(lc) as client:
+        assert json.loads(json.dumps(CH.orbit_diagram(SOURCE, VARY, {}, OPTIONS,
+                                                      executor=client.get_executor()))) == want
+
+
+def test_cli_with_lyapunov_prints_the_json_and_draws_the_figure(tmp_path, capsys):
+    plot = tmp_path / "d.png"
+    argv = ["orbit-diagram", "--model", "path-memory", "--vary", "Me=10:40:2", "--t-max", "6", "--skip", "3",
+            "--kick", "0.01", "--max-radius", "0.016", "--rtol", "1e-6", "--lyapunov", "--json", "--plot", str(plot),
+            "--workers", "1", "--quiet"]
+    assert cli.main(argv) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert set(res) >= {"model", "vary", "values", "points"} and res["values"] == [10.0, 40.0]
+    assert all(set(p) == {"value", "r_maxima", "distinct", "lambda_max"} for p in res["points"])
+    assert all(isinstance(p["lambda_max"], float) for p in res["points"]) and plot.stat().st_size > 1000
+
+
+@pytest.mark.parametrize("argv, what", [
+    (["--vary", "nope=1:2:3"], "not a parameter"),
+    (["--vary", "Me=20:10:3"], "LO"),
+    (["--vary", "Me=10:20:1"], "N = 1"),
+    (["--vary", "Me=10:20"], "NAME=LO:HI:N"),
+    (["--vary", "Me=10:20:3", "--set", "Me=4"], "also varied"),
+    (["--vary", "Me=10:20:3", "--skip", "9"], "skip=9"),
+    (["--vary", "Me=10:20:3", "--start", "nowhere"], "start="),
+])
+def test_bad_input_is_one_line_exit_2_and_writes_nothing(argv, what, tmp_path, capsys):
+    plot = tmp_path / "d.png"
+    base = ["orbit-diagram", "--model", "path-memory", "--t-max", "8", "--skip", "4"]
+    assert cli.main(base + argv + ["--plot", str(plot), "--workers", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and what in err and "Traceback" not in err, err
+    assert list(tmp_path.iterdir()) == []
