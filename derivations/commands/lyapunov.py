@@ -15,7 +15,8 @@ method: the Bessel mode form of the memory (where the integrand is c grad J_0(k 
 exponentials: the path memory in any potential or frame), an ODE of 4 + m (2N + 1) states (N Bessel orders chosen
 for --max-radius, as `trajectory` chooses its directions), with K tangent vectors advanced by its exact variational
 equations (the Jacobian's products from the SymPy-generated derivatives), all together by scipy's DOP853 at
---rtol. Every `interval` the vectors are re-orthonormalised by QR; after --skip the logarithms of R's diagonal are
+--rtol, its error controlled on the state (the tangents take the state's steps: the trajectory is the one run
+without them). Every `interval` the vectors are re-orthonormalised by QR; after --skip the logarithms of R's diagonal are
 summed. The interval is chosen from the local rates: ln(1000) over the largest |Re| of the Jacobian's eigenvalues at
 the start (no vector outgrows another by more than 1000 in one interval), at most (t-max - skip)/40; meta says how.
 The tangents are measured in the state's own scale (R_max, the speed, |c_i|/alpha_i of the amplitudes).
@@ -53,7 +54,8 @@ def add_parser(sub):
     ly.add_argument("--count", type=count("count"), default=3, metavar="K",
                     help="the exponents computed, 1 <= K <= the state's dimension (default 3)")
     ly.add_argument("--rtol", type=float, default=1e-9, metavar="R",
-                    help="DOP853's relative tolerance on the state and the tangents, 1e-13 to 1e-3 (default 1e-9)")
+                    help="DOP853's relative tolerance on the state (the tangents take its steps), 1e-13 to 1e-3 "
+                         "(default 1e-9)")
     ly.add_argument("--seed", type=count("seed", lo=0), default=0, metavar="S",
                     help="the initial tangent vectors: QR of a Gaussian matrix of numpy's default_rng(S) (default 0)")
     ly.add_argument("--json", action="store_true", help="print JSON (see above)")

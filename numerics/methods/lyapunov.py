@@ -3,7 +3,9 @@ same run (a radius's local maxima, say) located on the integrator's dense output
 
 Any vector field: `benettin` takes f (rhs(t, z)) and its exact tangent map (tangent(z, V) = Df(z) V, V of shape
 (n, K)), never a model. The state and K tangent vectors are advanced together, as one ODE of n (K + 1) states, by
-scipy's DOP853 (adaptive, error-controlled on the state and the tangents alike, dense output). The tangents are
+scipy's DOP853 (adaptive, dense output), its error controlled on the state alone: the tangents, linear with the
+state's coefficients, are advanced at the state's steps, so the state's run is the plain trajectory's (its steps
+and events the same with or without tangents, to rounding). The tangents are
 carried in scaled coordinates W = D^-1 V, D the state's scale (the same scale as the state's absolute tolerance),
 so that positions, velocities and wave amplitudes weigh alike in the norm; the exponents do not depend on the
 norm, their convergence does.
@@ -125,7 +127,11 @@ def benettin(rhs, tangent, z0, t_max: float, count: int, interval: float, skip: 
     named = list((events or {}).items())
     ends = list((stop or {}).items())
     hooks = [on_state(g, d) for _, (g, d) in named] + [on_state(g, 1, True) for _, g in ends]
-    atol = np.concatenate([rtol * D, np.full(n * count, rtol)])
+    # the error is controlled on the state alone: the tangents' components weigh nothing in the error norm
+    # (atol = inf), and the tolerances are scaled by 1/sqrt(K + 1), so that the RMS norm over n (K + 1) components
+    # is the one over the n state components: the steps are the plain trajectory's
+    tol = rtol / math.sqrt(count + 1)
+    atol = np.concatenate([tol * D, np.full(n * count, np.inf)])
     grid = edges(t_max, skip, interval)
     logs = np.zeros((grid.size - 1, count))
     before = int(np.sum(grid[:-1] < skip - 1e-12 * t_max))
@@ -135,7 +141,7 @@ def benettin(rhs, tangent, z0, t_max: float, count: int, interval: float, skip: 
     found = {name: ([], []) for name, _ in named}
     y, steps, clock = np.concatenate([z0, W.ravel()]), 0, time.perf_counter()
     for i, (a, b) in enumerate(zip(grid[:-1], grid[1:])):
-        sol = solve_ivp(f, (a, b), y, method="DOP853", rtol=rtol, atol=atol, events=hooks or None)
+        sol = solve_ivp(f, (a, b), y, method="DOP853", rtol=tol, atol=atol, events=hooks or None)
         if sol.status < 0:
             raise RuntimeError(f"DOP853 failed at t = {sol.t[-1]:.6g}: {sol.message}")
         steps += sol.t.size - 1
@@ -167,9 +173,9 @@ def benettin(rhs, tangent, z0, t_max: float, count: int, interval: float, skip: 
     spread = block.std(axis=0, ddof=1) / math.sqrt(len(parts)) if len(parts) > 1 else np.full(count, np.inf)
     exps = logs.sum(axis=0) / span
     events_out = {name: {"t": np.array(ts), "states": np.array(zs).reshape(-1, n)} for name, (ts, zs) in found.items()}
-    meta = {"integrator": "scipy DOP853 (solve_ivp), the state and the tangents together", "rtol": rtol,
-            "steps": steps, "reorthonormalisations": grid.size - 1, "blocks": len(parts),
-            "integration_seconds": seconds}
+    meta = {"integrator": "scipy DOP853 (solve_ivp), the state and the tangents together, the error controlled on "
+                          "the state", "rtol": rtol, "steps": steps, "reorthonormalisations": grid.size - 1,
+            "blocks": len(parts), "integration_seconds": seconds}
     return Benettin(exps, t_after, running, block, spread, float(interval), y[:n], y[n:].reshape(n, count),
                     events_out, meta, snapshots)
 
