@@ -17,8 +17,6 @@ Units: the model's own (SI for the path memory); exponents in its inverse time u
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from rayleigh_walker.derivations import trajectories as TJ
@@ -203,7 +201,8 @@ def plot_running(result: dict, path: str) -> None:
     ax.axhline(0.0, color="0.6", lw=0.6)
     ax.set_xlabel("t (model time unit)")
     ax.set_ylabel("running estimate (1/time unit)")
-    ax.set_title(f"{result['model']}: Lyapunov exponents, re-orthonormalised every {result['interval']:.3g}", fontsize=9)
+    ax.set_title(f"{result['model']}: Lyapunov exponents, re-orthonormalised every {result['interval']:.3g}",
+                 fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=130)

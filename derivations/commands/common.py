@@ -161,15 +161,16 @@ def varied(text: str, cm, given: dict) -> tuple:
 
 # --- the start of a memory model's trajectory: trajectory, lyapunov, orbit-diagram -----------------------------
 
-START_HELP = """starts: orbit:K, the K-th orbit of `analyze`'s list for these parameters (1-based: sense +1 first, then -1,
-each ascending in radius), at angle 0 with its exact past; still, a drop at --position and --velocity on a
+START_HELP = """starts: orbit:K, the K-th orbit of `analyze`'s list for these parameters (1-based: sense +1 first, then
+-1, each ascending in radius), at angle 0 with its exact past; still, a drop at --position and --velocity on a
 calm bath (no past). --kick EPS multiplies the position at t = 0 by 1 + EPS."""
 
 
 def start_options(parser) -> None:
     """--start orbit:K|still, --position X Y, --velocity VX VY, --kick EPS and --max-radius R (read by
     `start_args`; resolved by derivations.trajectories.resolve_start)."""
-    parser.add_argument("--start", default="orbit:1", metavar="orbit:K|still", help="orbit:K (default orbit:1) or still")
+    parser.add_argument("--start", default="orbit:1", metavar="orbit:K|still",
+                        help="orbit:K (default orbit:1) or still")
     parser.add_argument("--position", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"),
                         help="with --start still: the position at t = 0 (default 0 0)")
     parser.add_argument("--velocity", type=float, nargs=2, default=(0.0, 0.0), metavar=("VX", "VY"),

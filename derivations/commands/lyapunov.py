@@ -16,14 +16,15 @@ exponentials: the path memory in any potential or frame), an ODE of 4 + m (2N + 
 for --max-radius, as `trajectory` chooses its directions), with K tangent vectors advanced by its exact variational
 equations (the Jacobian's products from the SymPy-generated derivatives), all together by scipy's DOP853 at
 --rtol, its error controlled on the state (the tangents take the state's steps: the trajectory is the one run
-without them). Every `interval` the vectors are re-orthonormalised by QR; after --skip the logarithms of R's diagonal are
-summed. The interval is chosen from the local rates: ln(1000) over the largest |Re| of the Jacobian's eigenvalues at
+without them). Every `interval` the vectors are re-orthonormalised by QR; after --skip the logarithms of R's
+diagonal are summed. The interval is chosen from the local rates: ln(1000) over the largest |Re| of the Jacobian's eigenvalues at
 the start (no vector outgrows another by more than 1000 in one interval), at most (t-max - skip)/40; meta says how.
 The tangents are measured in the state's own scale (R_max, the speed, |c_i|/alpha_i of the amplitudes).
 
 trivial exponents: the time shift (tangent f(z)) and the rotation (tangent G z) have exponent 0; each is found as
 the index j at which its direction enters the span of the first j Lyapunov vectors (|cos| of the principal
-angle > 0.99, the alignment) and named in "trivial" (on a circular orbit the two are one direction). lambda_max:
+angle > 0.99, the alignment), at the end of every block of the run's second half, with an exponent 0 within 3
+spreads, and named in "trivial" (on a circular orbit the two are one direction). lambda_max:
 the largest exponent not among them.
 convergence: "running", the running estimate at each re-orthonormalisation (at most 400 rows), and "spread", the
 standard deviation of the estimates over 10 equal blocks after skip over sqrt(10) (the standard error).
@@ -39,7 +40,8 @@ output (--json): {{"model", "parameters", "units", "exponents", "trivial": [{{"i
 --plot FILE: the running estimates against time (the trivial ones dashed).
 
 example:
-  rayleigh-walker lyapunov --model path-memory --set Me=100 --t-max 200 --skip 20 --kick 0.01 --plot lyap.png
+  rayleigh-walker lyapunov --model path-memory --set Me=100 --t-max 200 --skip 20 --kick 0.01 --max-radius 0.022 \\
+      --rtol 1e-6 --plot lyap.png
 """
 
 

@@ -1,4 +1,4 @@
-"""`rayleigh-walker orbit-diagram`: the local maxima of r against one parameter (the route to chaos), with lambda_max."""
+"""`rayleigh-walker orbit-diagram`: the local maxima of r against one parameter (the route to chaos), lambda_max."""
 from __future__ import annotations
 
 import argparse
@@ -29,8 +29,8 @@ output (--json): {{"model", "vary": {{"name", "lo", "hi", "n"}}, "parameters", "
 --plot FILE: the maxima against the parameter; with --lyapunov, lambda_max below it on the same axis.
 
 example:
-  rayleigh-walker orbit-diagram --model path-memory --vary Me=15:100:32 --t-max 200 --skip 100 --kick 0.01 \\
-      --lyapunov --plot diagram.png --workers 2
+  rayleigh-walker orbit-diagram --model path-memory --vary Me=15:100:32 --t-max 100 --skip 50 --kick 0.01 \\
+      --max-radius 0.022 --rtol 1e-6 --lyapunov --plot diagram.png --workers 2
 """
 
 

@@ -82,6 +82,7 @@ class BesselSystem:
         self.N = int(orders) if orders else orders_for(info["bound"], self.z, force_tol)
         self.n = np.arange(self.N + 1)
         self._orders = np.arange(-1, self.N + 2)
+        self._wide_orders = np.arange(-2, self.N + 3)
         self._eps = np.broadcast_to(np.asarray(info["eps"](self.n), float), self.n.shape)
         self.error_bound = abs(self.c) * self.k * self.force_scale * float(info["bound"](self.N, self.z))
 
@@ -215,25 +216,30 @@ class BesselSystem:
         out = np.empty_like(V)
         out[0], out[1] = V[2], V[3]
         local = np.array(self.info["local_jacobian"](x, y, vx, vy, *self.p), float).reshape(2, 4)
-        # the force is linear in the amplitudes and in the drives of the orders n -+ 1 (force_drives): its
-        # coefficients from the drives of the orders -1..N+1, and its derivative in x, y from theirs, each once
-        orders = self._orders.shape
-        P, Q = self.info["drive"](self._orders, x, y, self.k)
-        dP = np.array([np.broadcast_to(e, orders) for e in self.info["drive_jacobian"](self._orders, x, y, self.k)])
+        # the force is linear in the amplitudes and in the drives of the orders n -+ 1 (force_drives, order by
+        # order: with eps = 1 and one amplitude 1, the gradient of that order's drive). So one call of the drives
+        # of the orders -2..N+2 gives the gradients of those of -1..N+1 (the amplitudes' rows), and through them
+        # the force's coefficients and its derivative in x, y
+        P, Q = self.info["drive"](self._wide_orders, x, y, self.k)
+        wide_one, wide_zero = np.ones(self.N + 3), np.zeros(self.N + 3)
 
-        def force(Cn, Sn, P, Q):
-            return np.array([np.broadcast_to(e, n.shape) for e in self.info["force_drives"](
-                self._eps, Cn, Sn, P[:-2], Q[:-2], P[2:], Q[2:], self.k)])
-        by_C, by_S = self.c * force(one, zero, P, Q), self.c * force(zero, one, P, Q)
+        def force(eps, Cn, Sn, P, Q):
+            shape = np.shape(Cn)
+            return np.array([e if np.shape(e) == shape else np.broadcast_to(e, shape) for e in
+                             self.info["force_drives"](eps, Cn, Sn, P[:-2], Q[:-2], P[2:], Q[2:], self.k)])
+        dP = np.concatenate([force(wide_one, wide_one, wide_zero, P, Q), force(wide_one, wide_zero, wide_one, P, Q)])
+        # dP: d/dx, d/dy of the drives P, then of Q, orders -1..N+1
+        by_C, by_S = self.c * self._eps * dP[:2, 1:-1], self.c * self._eps * dP[2:, 1:-1]
         Cs, Ss = C.sum(axis=0), S.sum(axis=0)
-        fj = np.array([force(Cs, Ss, dP[0], dP[2]).sum(axis=1), force(Cs, Ss, dP[1], dP[3]).sum(axis=1)]).T
+        fj = np.array([force(self._eps, Cs, Ss, dP[0], dP[2]).sum(axis=1),
+                       force(self._eps, Cs, Ss, dP[1], dP[3]).sum(axis=1)]).T
         head = local @ V[:4] + (self.c * fj) @ V[:2]
-        dP = dP[:, 1:-1]
+        dP = dP[[0, 1, 2, 3], 1:-1]
         wide = V.ndim == 2
         vx_, vy_ = (V[0][None, :], V[1][None, :]) if wide else (V[0], V[1])
         for i, (a, cw) in enumerate(zip(self.alphas, self.coefs)):
             base = 4 + i * (2 * N + 1)
-            cols_C, cols_S = base + n, base + N + n[1:]
+            cols_C, cols_S = slice(base, base + N + 1), slice(base + N + 1, base + 2 * N + 1)    # views, not copies
             head = head + by_C @ V[cols_C] + by_S[:, 1:] @ V[cols_S]
             dC0, dC1, dS0, dS1 = ((cw * d)[:, None] if wide else cw * d for d in (dP[0], dP[1], dP[2][1:], dP[3][1:]))
             out[cols_C] = dC0 * vx_ + dC1 * vy_ - a * V[cols_C]
