@@ -43,6 +43,7 @@ benchmark: $(VENV)/.installed-test
 	$(BIN)/python benchmarks/bench_bessel.py
 	$(BIN)/python benchmarks/bench_derive.py
 	$(BIN)/python benchmarks/bench_floquet.py
+	$(BIN)/python benchmarks/bench_lyapunov.py
 	$(BIN)/python benchmarks/bench_memory.py
 	$(BIN)/python benchmarks/bench_onebounce.py
 	$(BIN)/python benchmarks/bench_onset.py
