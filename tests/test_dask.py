@@ -3,7 +3,6 @@ bit, and a worker killed mid-sweep costs its tasks a retry. Dask is the optional
 `rayleigh-walker[distributed]`; `make test` installs it, and under CI its absence is a failure, not a skip."""
 import os
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -11,7 +10,7 @@ import pytest
 from rayleigh_walker.numerics.studies import floquet as mono
 from rayleigh_walker.numerics.methods import parallel
 from rayleigh_walker.numerics.studies import transients as T
-from test_parallel import GAMMAS, _die_once, _same_sweep
+from test_parallel import GAMMAS, _die_once, _same_sweep, die_once_then
 
 if os.environ.get("CI"):
     import distributed
@@ -51,19 +50,6 @@ def test_a_dask_worker_that_dies_mid_sweep_costs_a_retry(cluster, tmp_path):
 
 
 
-def _die_once_then_trajectory(args):
-    """Kill the worker running it the first time any process runs it with this marker; then one ensemble task."""
-    from rayleigh_walker.derivations import trajectories as TR
-    marker, item = args
-    try:
-        fd = os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-    except FileExistsError:
-        return TR._ensemble_task(item)
-    os.close(fd)
-    time.sleep(0.2)
-    os._exit(17)
-
-
 @pytest.mark.slow
 def test_a_dask_worker_that_dies_mid_ensemble_costs_a_retry_and_the_files_equal_serial_ones(cluster, tmp_path):
     """Ensemble tasks of `trajectory` (each writes its own file) on the cluster, one worker killed: the same
@@ -74,9 +60,9 @@ def test_a_dask_worker_that_dies_mid_ensemble_costs_a_retry_and_the_files_equal_
     serial = TR.ensemble(model, given, options, [0.0, 0.01, 0.02], str(tmp_path / "s.npz"), executor=None)
     opts = {**options, "orbit": tuple(serial[0]["orbit"][k] for k in ("sense", "radius", "speed"))}
     marker = str(tmp_path / "died")
-    items = [(marker, (model, given, {**opts, "kick": m["kick"]}, str(tmp_path / f"d_{i}.npz")))
+    items = [(marker, TR._ensemble_task, (model, given, {**opts, "kick": m["kick"]}, str(tmp_path / f"d_{i}.npz")))
              for i, m in enumerate(serial)]
-    got = parallel.map_tasks(_die_once_then_trajectory, items, cluster.get_executor())
+    got = parallel.map_tasks(die_once_then, items, cluster.get_executor())
     assert os.path.exists(marker), "no worker died: the test did not test anything"
     for a, b in zip(serial, got):
         fa, fb = TR.read_npz(a["file"]), TR.read_npz(b["file"])

@@ -2,8 +2,6 @@
 2 local workers and on a Dask LocalCluster, and the CLI's bad input."""
 import json
 import os
-import sys
-import time
 
 import numpy as np
 import pytest
@@ -45,25 +43,14 @@ def test_maxima_lie_on_the_trajectory_where_r_is_largest_nearby(serial):
     assert wobble["value"] == 40.0 and wobble["distinct"] == len(wobble["r_maxima"]) > 2
 
 
-def _die_once_then_point(args):
-    """Kill the worker running it the first time any process runs it with this marker; then one value's task."""
-    marker, task = args
-    try:
-        fd = os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-    except FileExistsError:
-        return CH.diagram_point(task)
-    os.close(fd)
-    time.sleep(0.2)
-    os._exit(17)
-
-
 def test_the_json_is_the_same_serially_on_two_workers_and_on_dask_and_a_killed_worker_costs_a_retry(serial, tmp_path):
     if os.environ.get("CI"):
         import distributed
     else:
         distributed = pytest.importorskip("distributed")
     import cloudpickle
-    cloudpickle.register_pickle_by_value(sys.modules[__name__])      # the test's own task function, by value
+    import test_parallel
+    cloudpickle.register_pickle_by_value(test_parallel)              # the tests' own task function, by value
     want = json.loads(json.dumps(serial))
     with parallel.executor_for(2) as ex:
         assert json.loads(json.dumps(CH.orbit_diagram(SOURCE, VARY, {}, OPTIONS, executor=ex))) == want
@@ -72,8 +59,8 @@ def test_the_json_is_the_same_serially_on_two_workers_and_on_dask_and_a_killed_w
         assert json.loads(json.dumps(CH.orbit_diagram(SOURCE, VARY, {}, OPTIONS,
                                                       executor=client.get_executor()))) == want
         marker = str(tmp_path / "died")
-        items = [(marker, (SOURCE, {}, OPTIONS, ("Me", v))) for v in serial["values"]]
-        got = parallel.map_tasks(_die_once_then_point, items, client.get_executor())
+        items = [(marker, CH.diagram_point, (SOURCE, {}, OPTIONS, ("Me", v))) for v in serial["values"]]
+        got = parallel.map_tasks(test_parallel.die_once_then, items, client.get_executor())
         assert os.path.exists(marker), "no worker died: the test did not test anything"
         assert json.loads(json.dumps(got)) == want["points"]
 

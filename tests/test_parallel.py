@@ -34,16 +34,27 @@ def _fail_on_three(x):
     return x
 
 
-def _die_once(args):
-    """Kill the process running it, the first time any process runs it with this marker; then compute."""
-    marker, g = args
+def die_once_then(args):
+    """(marker, fn, item): kill the process running it, the first time any process runs it with this marker; then
+    fn(item) (fn a module-level function, so that a worker can unpickle it)."""
+    marker, fn, item = args
     try:
         fd = os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
     except FileExistsError:
-        return mono.monodromy(g).as_json()
+        return fn(item)
     os.close(fd)
     time.sleep(0.2)                          # let the other tasks get going: it dies mid-sweep
     os._exit(17)
+
+
+def _monodromy_json(g):
+    return mono.monodromy(g).as_json()
+
+
+def _die_once(args):
+    """Kill the process running it, the first time any process runs it with this marker; then compute."""
+    marker, g = args
+    return die_once_then((marker, _monodromy_json, g))
 
 
 def test_results_come_back_in_order_whatever_order_they_finish_in():
