@@ -48,6 +48,7 @@ RESONANT = 0.05                 # frequency_ratio within 5% of a whole number
 H0, H_MIN, H_MAX = 0.02, 1e-5, 0.06
 NEWTON_TOL, NEWTON_MAX = 1e-11, 8
 MAX_STEPS = 3000
+BESSEL_MARGIN = 1.25            # the Bessel circles' disc: this times the largest search radius (a predictor may step out)
 FD = 1e-7                       # central differences, in the log unknowns
 FOLD = 1e-2                     # a change is at a fold where the curve's unit tangent has |d log M| below this (at
                                 # a change located to 1e-6 in M from a fold, |d log M| ~ sqrt(1e-6))
@@ -73,9 +74,16 @@ def check_memory_parameter(cm, values: dict, name: str) -> None:
 class Curves:
     """The orbits of one sense as curves u(s) = (log R, log V, log M), and their stability."""
 
-    def __init__(self, cm, values: dict, memory: str, sense: int):
+    def __init__(self, cm, values: dict, memory: str, sense: int, max_radius: float | None = None):
         self.cm, self.values, self.memory, self.sense = cm, dict(values), memory, sense
         self._models: dict = {}
+        self._circles: dict = {}
+        # the curves' balances: where the model has the Bessel mode form, its circles in closed form (the exact past;
+        # a few ms a call at any memory, equal to the quadrature to ~1e-11), for r up to BESSEL_MARGIN max_radius
+        # with the orders chosen once; else the quadrature (MemoryModel.scaled)
+        self._bessel = max_radius is not None and bool(cm.bessel_modes()["applies"])
+        self._r_max = BESSEL_MARGIN * max_radius if self._bessel else None
+        self._orders = None
 
     def model(self, M: float) -> MO.MemoryModel:
         mm = self._models.get(M)
@@ -85,9 +93,25 @@ class Curves:
             mm = self._models[M] = MO.MemoryModel(self.cm, {**self.values, self.memory: M}, self.sense)
         return mm
 
+    def scaled(self, M: float, R, V):
+        """The balances over V^2/R of circles (R, V) at memory M (see __init__)."""
+        if not self._bessel:
+            return self.model(M).scaled(R, V)
+        from rayleigh_walker.numerics.methods.bessel import BesselSystem
+        bs = self._circles.get(M)
+        if bs is None:
+            if len(self._circles) > 64:
+                self._circles.clear()
+            bs = self._circles[M] = BesselSystem(self.cm, {**self.values, self.memory: M}, self._r_max,
+                                                 orders=self._orders, force_tol=MO.BESSEL_TOL)
+            self._orders = bs.N
+        rad, tan = bs.circle_balances(R, V, self.sense)
+        c = np.asarray(V, float) ** 2 / np.asarray(R, float)
+        return rad / c, tan / c
+
     def F(self, u) -> np.ndarray:
         R, V, M = np.exp(u)
-        rad, tan = self.model(float(M)).scaled(R, V)
+        rad, tan = self.scaled(float(M), R, V)
         return np.array([float(rad), float(tan)])
 
     def jacobian(self, u) -> np.ndarray:
@@ -98,7 +122,7 @@ class Curves:
         neighbours in one call of the balances (they broadcast over circles), the two memory neighbours in two."""
         R, V, M = np.exp(u)
         e = math.exp(FD)
-        rad, tan = self.model(float(M)).scaled(np.array([R, R * e, R / e, R, R]), np.array([V, V, V, V * e, V / e]))
+        rad, tan = self.scaled(float(M), np.array([R, R * e, R / e, R, R]), np.array([V, V, V, V * e, V / e]))
         f = np.array([rad[0], tan[0]])
         J = np.empty((2, 3))
         J[:, 0] = [(rad[1] - rad[2]) / (2 * FD), (tan[1] - tan[2]) / (2 * FD)]
@@ -251,16 +275,16 @@ def onset(cm, values: dict, memory: str, lo: float, hi: float, sense: int, max_r
     """(change points, curves [[(R, V, M), ...]], notes) for the orbits of one sense, followed in `memory` over
     [lo, hi] at the other parameters' `values` (see the module docstring)."""
     check_memory_parameter(cm, values, memory)
-    cv = Curves(cm, values, memory, sense)
     seeds_at = (np.geomspace(lo, hi, SEEDS) if lo > 0 else np.linspace(lo, hi, SEEDS)).tolist()
     bounds = (math.log(lo), math.log(hi)) if lo > 0 else None
     if bounds is None:
         raise ParameterError(f"--memory {memory}: LO = {lo:g}; allowed: LO > 0 (the continuation is in log memory)")
     sr_hi = MO.search_range(cm, {**values, memory: hi}, max_radius)
+    ranges = [MO.search_range(cm, {**values, memory: M}, max_radius) for M in seeds_at]
+    cv = Curves(cm, values, memory, sense, max(sr.radius for sr in ranges + [sr_hi]))
     MO.check_memory(cv.model(hi), sr_hi.radius, sr_hi.speeds)
     curves, ends, notes = [], [], []
-    for M in seeds_at:
-        sr = MO.search_range(cm, {**values, memory: M}, max_radius)
+    for M, sr in zip(seeds_at, ranges):
         ln_rmax = math.log(sr.radius)
         for o in cv.model(float(M)).orbits(sr.radius, sr.speeds):
             u0 = np.log([o.radius, o.speed, M])
