@@ -3,6 +3,7 @@
     from rayleigh_walker import PlanarModel, analyze, load_model, models
     result = analyze(models.get("rayleigh"), Gamma=25.5)     # or analyze(load_model("my_model.py"), c=0.5)
     result.as_json(); result.summary(); result                # the last displays as LaTeX in a notebook
+    oval = periodic(models.get("path-memory"), "orbit:1", Me=19)   # a relative periodic orbit: oval.period, .plot()
 
 Everything is imported on first use, so that `import rayleigh_walker.<part>` (the CLI) stays light.
 """
@@ -19,6 +20,8 @@ _EXPORTS = {
     "models": ("rayleigh_walker.theory.models", None),
     "analyze": ("rayleigh_walker.derivations.analysis", "analyze"),
     "Analysis": ("rayleigh_walker.derivations.analysis", "Analysis"),
+    "periodic": ("rayleigh_walker.derivations.periodic", "periodic"),
+    "Periodic": ("rayleigh_walker.derivations.periodic", "Periodic"),
 }
 __all__ = sorted(_EXPORTS)
 

@@ -1,5 +1,6 @@
 """Theory and numerics composed: the CLI (`cli`), `analyze` (`analysis`), branches of orbits (`branches`),
 trajectories of memory models and their statistics (`trajectories`),
+relative periodic orbits of memory models in their Bessel mode form (`periodic`),
 progress on stderr (`progress`),
 the claims ledger (`ledger/`), the report and its figures (`report/`), and one derivation script per
 derivation (`scripts/`, `python -m rayleigh_walker.derivations.scripts.NAME`).

@@ -41,6 +41,7 @@ NAMES = (
     "analyze",
     "branches",
     "onset",
+    "periodic",
     "trajectory",
     "statistics",
 )

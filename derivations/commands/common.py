@@ -138,7 +138,7 @@ def model_source(args) -> tuple:
 
 
 def sweep_inputs(args) -> tuple:
-    """What a sweep over a selected model (branches, onset) checks and reads before it runs: --plot's file
+    """What a command on a selected model (branches, onset, periodic) checks and reads before it runs: --plot's file
     writable, --max-radius finite and > 0, the --set values; (given, model_source, compiled_model)."""
     from rayleigh_walker.theory.machinery.validation import finite_real
     if args.plot:

@@ -1,0 +1,83 @@
+"""`rayleigh-walker periodic`: a relative periodic orbit (oval, lemniscate, trefoil) of a memory model in its Bessel
+mode form, with its Floquet multipliers (derivations.periodic)."""
+from __future__ import annotations
+
+import argparse
+import json
+
+from rayleigh_walker.derivations.commands.common import (atomic_figure, count, model_options, set_option,
+                                                         sweep_inputs)
+
+NAME = "periodic"
+SWEEP = False
+
+PERIODIC_HELP = """A relative periodic orbit (RPO) of a memory model in its Bessel mode form (the state z: position,
+velocity and the wave's Bessel amplitudes C_n, S_n): the smallest period T > 0 and angle phi with
+z(T) = g(phi) z(0), g(phi) the rotation by phi. An oval, a lemniscate or a trefoil of the walking drop in a well
+is one: periodic in a rotating frame.
+
+method: Newton's method on the shooting map (one segment per orbital period), with phase conditions fixing the
+time shift and the rotation; exact derivatives (the variational equations with the generated exact Jacobian,
+integrated with the state by scipy's DOP853 at rtol 1e-11).
+
+starts:
+  orbit:K     the family born at the Hopf point of the K-th circular orbit of `analyze`'s list (1-based: sense +1
+              first, then -1, each ascending in radius), guessed from its critical eigenvector and its distance
+              to onset; the circle must be unstable through a complex pair at these parameters (see `onset`).
+  FILE.npz    a file of `trajectory --out`: its near-recurrence after --near T (default: its second half), the
+              Bessel amplitudes rebuilt from the recorded past; the file's parameters must be those given here.
+
+output: the period T and rotation phi [rad] (the representative nearest the angle the drop sweeps in one period),
+the Floquet multipliers rho (eigenvalues of g(-phi) M(T); each also as log|rho| and arg rho) with the two
+trivial ones, both at 1 (time shift and rotation), named by their indices; stable when every other |rho| < 1;
+the mean radius and its range, the mean angular momentum per unit mass L = x v_y - y v_x and its range; the
+lobes p (the radius oscillates p times a revolution; in the frame turning with the orbit's precession the path
+closes after p periods) and a shape: circle, off-centre circle (1), oval (2), trefoil (3), lemniscate (2, L
+changes sign), ...; the Newton residual (scaled: relative to each state's scale).
+--json: {"model", "parameters", "units", "start", "family": [{"value": null, "period", "rotation",
+"multipliers": [{"re", "im", "log_abs", "arg"}], "trivial": [i, j], "stable", "mean_radius", "radius_range":
+[lo, hi], "mean_angular_momentum", "angular_momentum_range": [lo, hi], "lobes", "shape", "residual"}],
+"bifurcations": [], "notes"}.
+--plot FILE: the orbit in the lab frame and in the co-moving frame (PNG).
+
+units: the model's own (SI for the path memory: m, s); sense +1 counter-clockwise.
+errors: bad input (a model without the Bessel form, a start that cannot give a family, a bad file or time) is
+one line and exit 2; Newton's method that does not converge is one line with its residual and what to try, exit
+1; nothing is written in either case.
+
+examples:
+  rayleigh-walker periodic --model path-memory --set Me=19 --start orbit:1 --plot oval.png
+  rayleigh-walker trajectory --model path-memory --set Me=19 --t-max 40 --kick 0.05 --out run.npz
+  rayleigh-walker periodic --model path-memory --set Me=19 --start run.npz --near 20 --json
+"""
+
+
+def add_parser(sub):
+    p = sub.add_parser("periodic", help="a relative periodic orbit (oval, lemniscate, trefoil) and its multipliers",
+                       formatter_class=argparse.RawDescriptionHelpFormatter, description=PERIODIC_HELP)
+    model_options(p)
+    set_option(p, "a parameter value (repeat for several); the rest keep the model's defaults")
+    p.add_argument("--start", required=True, metavar="orbit:K|FILE.npz",
+                   help="orbit:K (the Hopf family of analyze's K-th orbit) or a trajectory file")
+    p.add_argument("--near", type=float, metavar="T", help="with a file start: look for the recurrence after time T "
+                   "(model units; default: the file's second half)")
+    p.add_argument("--max-radius", type=float, metavar="R", help="the disc r <= R for which the Bessel orders are "
+                   "chosen, > 0 (default: 1.5 x the circle's radius, or 1.25 x the file's largest radius after --near)")
+    p.add_argument("--segments", type=count("segments", hi=64), metavar="M",
+                   help="shooting segments (default: one per orbital period)")
+    p.add_argument("--json", action="store_true", help="print JSON (see above)")
+    p.add_argument("--plot", metavar="FILE", help="write the figure (PNG)")
+    return p
+
+
+def run(args) -> int:
+    from rayleigh_walker.derivations.periodic import periodic
+    given, _, cm = sweep_inputs(args)            # --plot's file, --max-radius and --set checked first
+    res = periodic(cm, args.start, max_radius=args.max_radius, near=args.near, segments=args.segments, **given)
+    if args.plot:
+        atomic_figure("--plot", args.plot, res.plot)
+    if args.json:
+        print(json.dumps(res.as_json(), indent=2))
+    else:
+        print(res.summary())
+    return 0

@@ -1,0 +1,236 @@
+"""`periodic(model, start, **values)`: a relative periodic orbit (an oval, a lemniscate, a trefoil ...) of a memory
+model in its Bessel mode form, z(T) = g(phi) z(0), by Newton's method on the shooting map with exact derivatives
+(numerics.methods.rpo), with its Floquet multipliers, stability and measures.
+
+Starts: "orbit:K", the family born at the Hopf point of the K-th circular orbit of `analyze`'s list (sense +1 first,
+then -1, each ascending in radius; 1-based), guessed from its critical eigenvector and its distance to onset (the
+circle must be unstable through a complex pair at these values); or a trajectory file of `trajectory --out`
+(FILE.npz), from its near-recurrence after `near` (default: the file's second half), the Bessel amplitudes at that
+time rebuilt from the recorded past.
+
+max_radius: the disc r <= R_max for which the Bessel orders are chosen (default 1.5 times the circle's radius, or
+1.25 times the largest radius of the file after `near`); an orbit that leaves it is refused (RPOError).
+
+Result: `Periodic`, with the JSON's fields (`as_json()`: model, parameters, family [one orbit, value null],
+bifurcations [], notes), `summary()` and `plot(path)`: the orbit in the lab frame and in the co-moving frame. Units:
+the model's own; sense +1 counter-clockwise; multipliers rho with log|rho| and arg rho; L = x v_y - y v_x per unit
+mass.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rayleigh_walker.numerics.methods import rpo
+from rayleigh_walker.theory import compiled as C
+from rayleigh_walker.theory.machinery.validation import ModelError, ParameterError, finite_real
+
+DEFAULT_DISC = 1.5                 # R_max over the circle's radius (orbit:K)
+FILE_DISC = 1.25                   # R_max over the file's largest radius after `near`
+
+
+@dataclass
+class Periodic:
+    """One relative periodic orbit of a model at parameter values: the converged `rpo.RPO` (orbit), the Bessel
+    system it lives in, where it started and the notes."""
+
+    model: C.CompiledModel
+    values: dict
+    start: str
+    orbit: rpo.RPO
+    system: object
+    notes: list = field(default_factory=list)
+    value: float | None = None
+
+    def point(self) -> dict:
+        """The orbit as one entry of the JSON's family."""
+        o, m = self.orbit, self.orbit.measures
+        return {"value": self.value, "period": o.period, "rotation": o.rotation,
+                "multipliers": [{"re": float(r.real), "im": float(r.imag),
+                                 "log_abs": float(np.log(abs(r))) if r != 0 else -math.inf,
+                                 "arg": float(np.angle(r))} for r in o.multipliers],
+                "trivial": list(o.trivial), "stable": o.stable, "mean_radius": m["mean_radius"],
+                "radius_range": m["radius_range"], "mean_angular_momentum": m["mean_angular_momentum"],
+                "angular_momentum_range": m["angular_momentum_range"], "lobes": m["lobes"], "shape": m["shape"],
+                "residual": o.residual}
+
+    def as_json(self) -> dict:
+        return {"model": self.model.name, "parameters": {n: float(v) for n, v in self.values.items()},
+                "units": self.model.units, "start": self.start, "family": [self.point()], "bifurcations": [],
+                "notes": list(self.notes)}
+
+    # the JSON's fields as attributes of the result (the API's promise)
+    def __getattr__(self, name):
+        if name in ("period", "rotation", "multipliers", "trivial", "stable", "mean_radius", "radius_range",
+                    "mean_angular_momentum", "angular_momentum_range", "lobes", "shape", "residual"):
+            return self.point()[name]
+        raise AttributeError(name)
+
+    def summary(self) -> str:
+        p, o = self.point(), self.orbit
+        big = sorted(o.nontrivial(), key=abs, reverse=True)[:4]
+        return "\n".join([
+            f"model {self.model.name}, " + ", ".join(f"{n} = {v:g}" for n, v in self.values.items()),
+            f"  {p['shape']} ({p['lobes']} lobes), {'stable' if p['stable'] else 'UNSTABLE'}: period "
+            f"{p['period']:.10g}, rotation {p['rotation']:.10g} rad",
+            f"  radius {p['mean_radius']:.6g} in [{p['radius_range'][0]:.6g}, {p['radius_range'][1]:.6g}], L "
+            f"{p['mean_angular_momentum']:.6g} in [{p['angular_momentum_range'][0]:.6g}, "
+            f"{p['angular_momentum_range'][1]:.6g}]",
+            "  largest multipliers besides the two trivial ones: " + ", ".join(
+                f"{r.real:+.6g}{r.imag:+.6g}i (|rho| {abs(r):.6g})" for r in big),
+            f"  Newton: scaled residual {p['residual']:.2g} after {o.iterations} iterations, {o.segments} segment(s), "
+            f"{self.system.N} Bessel orders (R_max {self.system.max_radius:.6g})"]
+            + [f"  note: {n}" for n in self.notes])
+
+    def plot(self, path: str | None = None):
+        """The orbit over several periods in the lab frame, and over its p periods in the co-moving frame; saved to
+        path (PNG; the CLI writes it through a temporary file) or returned as a matplotlib figure."""
+        import matplotlib
+        if path is not None:
+            matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        o, m = self.orbit, self.orbit.measures
+        lobes = max(m["lobes"], 1)
+        periods = max(4 * lobes, 8)
+        t, x, y, _, _ = rpo.path(self.system, o, periods)
+        fig, ax = plt.subplots(1, 2, figsize=(9.6, 4.6))
+        ax[0].plot(x, y, lw=0.7)
+        ax[0].set_title(f"lab frame, {periods} periods", fontsize=9)
+        keep = t <= lobes * o.period * (1 + 1e-9)
+        cx, cy = rpo.comoving(t[keep], x[keep], y[keep], o)
+        ax[1].plot(cx, cy, lw=1.0, color="C1")
+        ax[1].plot(cx[0], cy[0], "o", color="C1", ms=4)
+        ax[1].set_title(f"co-moving frame, {lobes} periods: {m['shape']}", fontsize=9)
+        for a in ax:
+            a.set_aspect("equal")
+            a.plot(0, 0, "+", color="k")
+            a.set_xlabel("x")
+            a.set_ylabel("y")
+            a.ticklabel_format(style="sci", scilimits=(-3, 3))
+        fig.suptitle(f"{self.model.name}: T = {o.period:.6g}, phi = {o.rotation:.6g} rad, "
+                     f"{'stable' if o.stable else 'unstable'} (units: {self.model.units})", fontsize=9)
+        fig.tight_layout()
+        if path is None:
+            return fig
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        return None
+
+
+def parse_start(text: str):
+    """'orbit:K' -> ('orbit', K); a path ending in .npz -> ('file', path); else ParameterError."""
+    kind, _, k = str(text).partition(":")
+    if kind == "orbit" and k.isdigit() and int(k) >= 1:
+        return "orbit", int(k)
+    if str(text).endswith(".npz"):
+        return "file", str(text)
+    raise ParameterError(f"start={text!r}: allowed: orbit:K (K = 1, 2, ...: analyze's list) or a trajectory file "
+                         "FILE.npz")
+
+
+def bessel_system(cm, values: dict, max_radius: float):
+    """The Bessel mode system for r <= max_radius (None: only the check), or ParameterError naming why the model has
+    no Bessel form."""
+    from rayleigh_walker.numerics.methods.bessel import BesselSystem
+    if not cm.has_memory:
+        raise ParameterError(f"model {cm.name!r} has no memory term; allowed: a memory model with the Bessel mode form")
+    info = cm.bessel_modes()
+    if not info["applies"]:
+        raise ParameterError(f"model {cm.name!r} has no Bessel mode form ({info['reason']}); allowed: a memory "
+                             "integrand c grad J_0(k |x - x(t - sigma)|) with a weight of exponentials")
+    return None if max_radius is None else BesselSystem(cm, values, max_radius)
+
+
+def periodic(model, start: str, max_radius: float | None = None, near: float | None = None,
+             segments: int | None = None, **values) -> Periodic:
+    """The relative periodic orbit of `model` (a PlanarModel or a compiled model) from `start` ("orbit:K" or a
+    trajectory file FILE.npz, after time `near`) at the parameter values given by name (see the module docstring)."""
+    from rayleigh_walker.derivations.analysis import compile_model, _planar
+    cm = model if isinstance(model, C.CompiledModel) else compile_model(_planar(model))
+    vals = cm.values(**values)
+    kind, what = parse_start(start)
+    if max_radius is not None:
+        max_radius = finite_real("max-radius", max_radius, positive=True)
+    if segments is not None and (isinstance(segments, bool) or not isinstance(segments, int) or segments < 1):
+        raise ParameterError(f"segments={segments!r}: allowed: a whole number >= 1")
+    if kind == "orbit":
+        if near is not None:
+            raise ParameterError("near: allowed only with a trajectory file start")
+        bs, guess, period, note = _hopf_start(cm, vals, what, max_radius)
+    else:
+        bs, guess, period, note = _file_start(cm, vals, what, near, max_radius)
+    notes = [note]
+    z0, T, phi = guess["z0"], guess["T"], guess["phi"]
+    o = rpo.newton(bs, z0, T, phi, segments=segments, orbital_period=period)
+    m = o.measures
+    if m["shape"] == "circle":
+        raise rpo.RPOError(f"Newton's method converged to the circular orbit (radius range {m['radius_range'][0]:.6g} "
+                           f"to {m['radius_range'][1]:.6g}), not to a relative periodic orbit: try parameters further "
+                           "past the Hopf point, or a trajectory file start")
+    if m["radius_range"][1] > bs.max_radius:
+        raise rpo.RPOError(f"the orbit reaches r = {m['radius_range'][1]:.6g}, beyond max-radius {bs.max_radius:.6g} "
+                           "for which the Bessel orders were chosen: run again with a larger --max-radius")
+    notes.append(f"Bessel form: {bs.N} orders for r <= {bs.max_radius:.6g} (force truncation bound "
+                 f"{bs.error_bound:.2g}); DOP853 at rtol {rpo.RTOL:g}; {o.segments} shooting segment(s)")
+    notes.append("multipliers: eigenvalues of g(-phi) M (monodromy from the variational equations with the exact "
+                 "Jacobian); the two trivial ones (time shift, rotation) are listed in `trivial`; those far inside the "
+                 "unit circle are accurate to about 1e-16 |M| in absolute value")
+    return Periodic(cm, vals, str(start), o, bs, notes)
+
+
+def _hopf_start(cm, vals, k: int, max_radius):
+    """(BesselSystem, guess {z0, T, phi}, orbital period, note): the Hopf family of analyze's K-th orbit."""
+    from rayleigh_walker.derivations.trajectories import _start_orbit
+    if not cm.has_memory:
+        raise ParameterError(f"model {cm.name!r} has no memory term; allowed: a memory model with the Bessel mode form")
+    from rayleigh_walker.numerics.methods import memory_orbits as MO
+    r_search, _ = MO.search_radius(cm, vals, None)
+    bessel_system(cm, vals, None)                       # refused here, before the orbit search, without the form
+    o = _start_orbit(cm, vals, k, r_search)
+    R = max_radius if max_radius is not None else DEFAULT_DISC * o.radius
+    if R <= o.radius:
+        raise ParameterError(f"max-radius={R!r}: the circle's radius is {o.radius:.6g}; allowed: a larger radius")
+    bs = bessel_system(cm, vals, R)
+    try:
+        z0, T, phi, info = rpo.hopf_guess(bs, o.radius, o.speed, o.sense)
+    except ParameterError as err:
+        raise ParameterError(f"start=orbit:{k}: {err}") from None
+    s = info["root"]
+    note = (f"start orbit:{k}: the circle R = {o.radius:.6g} (sense {o.sense:+d}, Omega = {o.orbital_frequency:.6g}) "
+            f"unstable through s = {s.real:.6g} +- {abs(s.imag):.6g}i, distance to onset Re s/|Im s| = "
+            f"{info['distance']:.4g}; the guess: period 2 pi/|Im s| = {T:.6g}, amplitude {info['amplitude']:.4g} R "
+            f"({info['criticality']} by the growth of the critical mode over one period at two amplitudes)")
+    return bs, {"z0": z0, "T": T, "phi": phi}, 2 * math.pi / o.orbital_frequency, note
+
+
+def _file_start(cm, vals, path: str, near, max_radius):
+    """(BesselSystem, guess {z0, T, phi}, orbital period, note) from a trajectory file's near-recurrence."""
+    from rayleigh_walker.derivations.trajectories import read_npz
+    arrays, meta = read_npz(path)
+    t = np.asarray(arrays["t"], float)
+    if t.size < 8:
+        raise ParameterError(f"start={path!r}: {t.size} samples; allowed: a trajectory file with more samples")
+    given = {n: float(v) for n, v in meta.get("parameters", {}).items()}
+    if meta.get("model") != cm.name:
+        raise ParameterError(f"start={path!r}: a trajectory of model {meta.get('model')!r}; allowed: a file of model "
+                             f"{cm.name!r}")
+    differ = [n for n in cm.parameter_names if n in given and not math.isclose(given[n], float(vals[n]),
+                                                                              rel_tol=1e-12, abs_tol=0.0)]
+    if differ:
+        raise ParameterError(f"start={path!r}: the file's {differ[0]} = {given[differ[0]]:g}, here "
+                             f"{float(vals[differ[0]]):g}; allowed: the file's parameters (--set them)")
+    near = float(t[-1] / 2 if near is None else finite_real("near", near))
+    if not t[0] <= near < t[-1]:
+        raise ParameterError(f"near={near!r}: allowed: a time in the file, from {t[0]:.6g} to {t[-1]:.6g}")
+    after = t >= near
+    r = np.hypot(arrays["x"], arrays["y"])
+    R = max_radius if max_radius is not None else FILE_DISC * float(np.max(r[after]))
+    bs = bessel_system(cm, vals, R)
+    orbital = 2 * math.pi * float(np.mean(r[after])) / float(np.mean(np.hypot(arrays["vx"], arrays["vy"])[after]))
+    z0, T, phi, d = rpo.recurrence_guess(bs, t, arrays["x"], arrays["y"], arrays["vx"], arrays["vy"], near,
+                                         0.1 * orbital)
+    note = (f"start {path}: the near-recurrence after t = {near:.6g} at lag {T:.6g} (rotation {phi:.6g} rad, distance "
+            f"{d:.3g} of the invariants' ranges), the Bessel amplitudes rebuilt from the recorded past")
+    return bs, {"z0": z0, "T": T, "phi": phi}, orbital, note
