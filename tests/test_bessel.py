@@ -64,13 +64,8 @@ def test_the_amplitude_equations_are_derived_for_the_path_memory():
     from rayleigh_walker.theory.paper import pathmemory as pm
     d = bessel.amplitude_equations(pm.model())
     assert "differentiate" in [s.kind for s in d.steps]
-    x, y, vx, vy, xs, ys, s = sp.symbols("x y v_x v_y x_s y_s sigma", real=True)
-    from rayleigh_walker import PlanarModel
-    dist = sp.sqrt((x - xs) ** 2 + (y - ys) ** 2)
-    damped = PlanarModel(name="damped-j1", position=(x, y), velocity=(vx, vy), acceleration=(-vx - x, -vy - y),
-                         parameters={}, memory=tuple(sp.besselj(1, dist) * sp.exp(-dist) * (c - cs) / dist
-                                                     for c, cs in ((x, xs), (y, ys))),
-                         lagged=(xs, ys), lag=s, weight=sp.exp(-s), search={"radius": (0, 3), "speed": (0, 2)})
+    from no_bessel_model import damped_j1
+    damped = damped_j1()
     info = of_model(damped).bessel_modes()
     assert info["applies"] is False and "grad_x J_0" in info["reason"]
 

@@ -37,6 +37,7 @@ RTOL = 1e-11                    # DOP853's relative tolerance (atol: times each 
 NEWTON_TOL = 1e-9               # the scaled residual and step at convergence
 NEWTON_MAX = 12
 CIRCLE_TOL = 1e-6               # a radius range below this times the mean radius: the circle, not an RPO
+CHORD = 1e-4                    # chord steps (the Jacobian kept) below this scaled residual
 HALVINGS = 6                    # a Newton step halved at most this often
 SAMPLES = 400                   # samples of one period for the measures
 
@@ -119,10 +120,11 @@ def _segments_of(T: float, orbital_period: float, segments: int | None) -> int:
 
 
 def newton(bs, z0, T: float, phi: float, segments: int | None = None, tol: float = NEWTON_TOL,
-           maxiter: int = NEWTON_MAX, rtol: float = RTOL, orbital_period: float | None = None) -> RPO:
+           maxiter: int | None = None, rtol: float = RTOL, orbital_period: float | None = None) -> RPO:
     """Newton's method on the m-segment shooting map from the guess (z0, T, phi) (see the module docstring), each
     step halved (up to HALVINGS times) until the scaled residual decreases; RPOError if it does not fall below tol
-    within maxiter iterations."""
+    within maxiter (default NEWTON_MAX) iterations."""
+    maxiter = maxiter or NEWTON_MAX
     sh = Shooting(bs, rtol)
     n = sh.n
     if not (T > 0 and math.isfinite(T)):
@@ -143,34 +145,23 @@ def newton(bs, z0, T: float, phi: float, segments: int | None = None, tol: float
         ends = [sh.flow(zk, T / m, variational=False)[0] for zk in zs]
         return float(np.max(np.abs(defect(ends, zs, phi)[0])))
 
-    history = []
-    N = m * n + 2
+    history, N, lu, Ms = [], m * n + 2, None, None
     for it in range(1, maxiter + 1):
-        ends, Ms = zip(*[sh.flow(zk, T / m)[:2] for zk in zs])
+        # Newton steps with the Jacobian at the iterate; chord steps (the last Jacobian kept) once the residual is
+        # below CHORD and falling fast, which need the state's flow only
+        chord = lu is not None and history[-1] < CHORD and (len(history) < 2 or history[-1] < history[-2] / 4)
+        if chord:
+            ends, Ms = [sh.flow(zk, T / m, variational=False)[0] for zk in zs], None
+        else:
+            ends, Ms = zip(*[sh.flow(zk, T / m)[:2] for zk in zs])
         scaled, g = defect(ends, zs, phi)
         residual = float(np.max(np.abs(scaled)))
         history.append(residual)
-        # the Jacobian in the scaled unknowns u = z / D, log T and phi
-        J = np.zeros((N, N))
-        for k in range(m):
-            rows = slice(k * n, (k + 1) * n)
-            J[rows, k * n:(k + 1) * n] = Ms[k] * (D[None, :] / D[:, None])
-            if k < m - 1:
-                J[rows, (k + 1) * n:(k + 2) * n] -= np.eye(n)
-            else:
-                J[rows, 0:n] -= g * (D[None, :] / D[:, None])
-                J[rows, N - 1] = -(sh.G @ (g @ zs[0])) / D
-            J[rows, N - 2] = bs.rhs(0.0, ends[k]) * (T / m) / D
-        fz, gz = bs.rhs(0.0, zs[0]) / D, (sh.G @ zs[0]) / D
-        J[N - 2, 0:n] = fz / np.linalg.norm(fz)
-        J[N - 1, 0:n] = gz / np.linalg.norm(gz)
-        try:
-            step = np.linalg.solve(J, -np.concatenate([scaled, [0.0, 0.0]]))
-        except np.linalg.LinAlgError:
-            raise RPOError(f"the shooting Jacobian is singular at iteration {it} (residual {residual:.3g}): try "
-                           "another start or parameters further from the Hopf point") from None
         if residual <= tol:
             break
+        if not chord:
+            lu = _factor(_jacobian(bs, sh, zs, ends, Ms, g, T, D))
+        step = _solve(lu, -np.concatenate([scaled, [0.0, 0.0]]), it, residual)
         for _ in range(HALVINGS + 1):
             trial = [zs[k] + D * step[k * n:(k + 1) * n] for k in range(m)]
             T_new, phi_new = T * math.exp(float(np.clip(step[N - 2], -0.5, 0.5))), phi + float(step[N - 1])
@@ -182,6 +173,8 @@ def newton(bs, z0, T: float, phi: float, segments: int | None = None, tol: float
         raise RPOError(f"Newton's method did not converge in {maxiter} iterations: scaled residual {residual:.3g} "
                        f"(last: {', '.join(f'{r:.2g}' for r in history[-4:])}); try another start (--near T, a kick "
                        "closer to the orbit), parameters further past the Hopf point, or a larger --max-radius")
+    if Ms is None:                      # converged on a chord step: the monodromy at the converged orbit
+        Ms = [sh.flow(zk, T / m)[1] for zk in zs]
     Mt = Ms[0]
     for Mk in Ms[1:]:
         Mt = Mk @ Mt
@@ -194,6 +187,40 @@ def newton(bs, z0, T: float, phi: float, segments: int | None = None, tol: float
     swept = out.measures["swept_angle"]
     out.rotation = float(phi + 2 * math.pi * round((swept - phi) / (2 * math.pi)))
     return out
+
+
+def _jacobian(bs, sh: Shooting, zs, ends, Ms, g, T: float, D) -> np.ndarray:
+    """The shooting map's Jacobian in the scaled unknowns u = z / D, log T and phi, with the two phase rows."""
+    m, n = len(zs), sh.n
+    N = m * n + 2
+    J = np.zeros((N, N))
+    for k in range(m):
+        rows = slice(k * n, (k + 1) * n)
+        J[rows, k * n:(k + 1) * n] = Ms[k] * (D[None, :] / D[:, None])
+        if k < m - 1:
+            J[rows, (k + 1) * n:(k + 2) * n] -= np.eye(n)
+        else:
+            J[rows, 0:n] -= g * (D[None, :] / D[:, None])
+            J[rows, N - 1] = -(sh.G @ (g @ zs[0])) / D
+        J[rows, N - 2] = bs.rhs(0.0, ends[k]) * (T / m) / D
+    fz, gz = bs.rhs(0.0, zs[0]) / D, (sh.G @ zs[0]) / D
+    J[N - 2, 0:n] = fz / np.linalg.norm(fz)
+    J[N - 1, 0:n] = gz / np.linalg.norm(gz)
+    return J
+
+
+def _factor(J):
+    from scipy.linalg import lu_factor
+    return lu_factor(J, check_finite=True)
+
+
+def _solve(lu, rhs, it: int, residual: float) -> np.ndarray:
+    from scipy.linalg import lu_solve
+    step = lu_solve(lu, rhs)
+    if not np.all(np.isfinite(step)):
+        raise RPOError(f"the shooting Jacobian is singular at iteration {it} (residual {residual:.3g}): try another "
+                       "start or parameters further from the Hopf point")
+    return step
 
 
 def _trivial(rho, vecs, f, Gz, D) -> tuple:

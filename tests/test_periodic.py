@@ -1,0 +1,150 @@
+"""Relative periodic orbits of the path memory in its Bessel mode form (numerics.methods.rpo, derivations.periodic,
+`rayleigh-walker periodic`): the ovals born at the Hopf point of the circle (Me ~ 18.50 for the default drop), their
+period and amplitude against the linear theory, their multipliers against a finite-difference monodromy of the
+integrator, the same orbit from a trajectory file, and bad input.
+
+Small disc (R_max 7.5 mm: 22 Bessel orders) and the ovals just past onset, so the whole file runs in a few tens of
+seconds."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from rayleigh_walker.derivations import cli
+from rayleigh_walker.derivations.periodic import periodic
+from rayleigh_walker.numerics.methods import rpo
+from rayleigh_walker.theory.compiled import builtin
+
+R_MAX = 0.0075
+NEAR, FAR = 18.7, 19.0           # memories just past the Hopf point (Me_c ~ 18.50)
+
+
+@pytest.fixture(scope="module")
+def ovals():
+    cm = builtin("path-memory")
+    return {Me: periodic(cm, "orbit:1", max_radius=R_MAX, Me=Me) for Me in (NEAR, FAR)}
+
+
+def _root(res) -> complex:
+    """The circle's critical root s, as the start's note states it (re-derived from the circle's spectrum)."""
+    from rayleigh_walker.numerics.methods import memory_orbits as MO
+    cm = res.model
+    o = MO.analysis(cm, res.values, stability=False)[0][0]
+    spec = res.system.circle_spectrum(o.radius, o.speed, o.sense)
+    return rpo.critical_pair(spec, o.radius, o.speed, max(o.orbital_frequency, res.system.alpha))[1]
+
+
+def test_ovals_near_the_hopf_point_have_its_period_and_a_square_root_amplitude(ovals):
+    """Past a supercritical Hopf point the RPO's period tends to 2 pi/|Im s| and its radial amplitude grows like
+    sqrt(Re s) (Re s is proportional to the distance to onset there)."""
+    gaps, amps, rates = [], [], []
+    for Me in (NEAR, FAR):
+        res, s = ovals[Me], _root(ovals[Me])
+        assert res.shape == "oval" and res.lobes == 2 and res.stable
+        assert "supercritical" in res.notes[0]
+        gaps.append(abs(res.period - 2 * math.pi / abs(s.imag)) / res.period)
+        lo, hi = res.radius_range
+        amps.append((hi - lo) / 2)
+        rates.append(s.real)
+    # the period's distance from 2 pi/|Im s| shrinks towards onset, about in proportion to Re s
+    assert gaps[0] < gaps[1] < 0.03
+    assert gaps[1] / gaps[0] == pytest.approx(rates[1] / rates[0], rel=0.25)
+    # amplitude ~ sqrt(distance): the ratio of amplitudes is the square root of the ratio of growth rates
+    assert amps[1] / amps[0] == pytest.approx(math.sqrt(rates[1] / rates[0]), rel=0.02)
+
+
+def test_the_trivial_multipliers_are_one_and_the_others_match_a_finite_difference_monodromy(ovals):
+    res = ovals[FAR]
+    o, bs = res.orbit, res.system
+    rho = o.multipliers
+    assert np.allclose(rho[list(o.trivial)], 1.0, atol=1e-6)
+    sh = rpo.Shooting(bs)
+    back = sh.g(-o.rotation)
+    D = sh.scale(o.z0)
+    # the three largest non-trivial multipliers: g(-phi) times a central difference of the integrator's flow map
+    # along each eigenvector (real ones; the largest are real here) gives rho times it
+    _, vecs = np.linalg.eig(o.monodromy)
+    big = sorted((i for i in range(rho.size) if i not in o.trivial), key=lambda i: -abs(rho[i]))[:3]
+    for i in big:
+        assert abs(rho[i].imag) < 1e-12
+        v = vecs[:, i].real
+        h = 1e-6 / np.max(np.abs(v / D))
+        plus = sh.flow(o.z0 + h * v, o.period, variational=False)[0]
+        minus = sh.flow(o.z0 - h * v, o.period, variational=False)[0]
+        fd = back @ (plus - minus) / (2 * h)
+        assert np.max(np.abs(fd - rho[i].real * v) / D) < 1e-5 * np.max(np.abs(v / D))
+    # the largest is inside the unit circle: stable; and z(T) = g(phi) z(0) holds at the stated residual
+    assert max(abs(rho[i]) for i in big) < 1
+    end = sh.flow(o.z0, o.period, variational=False)[0]
+    assert np.max(np.abs(end - sh.g(o.rotation) @ o.z0) / D) < 1e-7
+
+
+def test_an_rpo_from_a_trajectory_file_equals_the_one_from_the_hopf_start(ovals, tmp_path):
+    out = tmp_path / "run.npz"
+    assert cli.main(["trajectory", "--model", "path-memory", "--set", f"Me={FAR}", "--t-max", "40", "--kick", "0.05",
+                     "--max-radius", str(R_MAX), "--backend", "scipy", "--out", str(out), "--quiet"]) == 0
+    res = periodic(builtin("path-memory"), str(out), max_radius=R_MAX, Me=FAR)
+    hopf = ovals[FAR]
+    assert res.period == pytest.approx(hopf.period, rel=1e-8)
+    assert res.rotation == pytest.approx(hopf.rotation, rel=1e-8)
+    assert res.mean_radius == pytest.approx(hopf.mean_radius, rel=1e-8)
+    assert res.mean_angular_momentum == pytest.approx(hopf.mean_angular_momentum, rel=1e-8)
+    a = sorted(res.orbit.nontrivial(), key=abs)[-4:]
+    b = sorted(hopf.orbit.nontrivial(), key=abs)[-4:]
+    assert np.allclose(a, b, atol=1e-6)
+
+
+def test_the_json_and_the_plot(ovals, tmp_path, monkeypatch, capsys):
+    data = ovals[FAR].as_json()
+    assert set(data) >= {"model", "parameters", "family", "bifurcations", "notes"}
+    point = data["family"][0]
+    assert point["value"] is None and len(point["trivial"]) == 2 and point["shape"] == "oval"
+    assert set(point["multipliers"][0]) >= {"re", "im", "log_abs", "arg"}
+    json.dumps(data)
+    path = tmp_path / "oval.png"
+    ovals[FAR].plot(str(path))
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _fails(argv, capsys, status=2):
+    assert cli.main(argv) == status
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    return err
+
+
+@pytest.mark.parametrize("extra, needle", [
+    (["--set", "Me=15", "--start", "orbit:1"], "stable here"),                 # before the Hopf point
+    (["--set", "Me=19", "--start", "orbit:9"], "orbit:"),                      # no such orbit
+    (["--set", "Me=19", "--start", "circle"], "allowed: orbit:K"),
+    (["--set", "Me=19", "--start", "orbit:1", "--near", "3"], "near"),
+    (["--set", "Me=19", "--start", "orbit:1", "--max-radius", "0.001"], "max-radius"),
+    (["--set", "Mx=19", "--start", "orbit:1"], "Mx"),
+])
+def test_bad_input_is_one_line_and_exit_2_with_nothing_written(extra, needle, tmp_path, capsys):
+    plot = tmp_path / "p.png"
+    err = _fails(["periodic", "--model", "path-memory", *extra, "--plot", str(plot), "--quiet"], capsys)
+    assert needle in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_model_without_the_bessel_form_and_bad_files_are_refused(tmp_path, capsys):
+    assert "no memory term" in _fails(["periodic", "--model", "rayleigh", "--start", "orbit:1"], capsys)
+    from no_bessel_model import damped_j1
+    from rayleigh_walker.theory.machinery.validation import ParameterError
+    damped = damped_j1()
+    with pytest.raises(ParameterError, match="no Bessel mode form"):
+        periodic(damped, "orbit:1")
+    bad = tmp_path / "x.npz"
+    bad.write_bytes(b"not a file")
+    assert "not a trajectory file" in _fails(["periodic", "--model", "path-memory", "--start", str(bad)], capsys)
+
+
+def test_newton_that_does_not_converge_exits_1_with_its_residual(monkeypatch, tmp_path, capsys):
+    monkeypatch.setattr(rpo, "NEWTON_MAX", 1)
+    plot = tmp_path / "p.png"
+    err = _fails(["periodic", "--model", "path-memory", "--set", f"Me={FAR}", "--start", "orbit:1", "--max-radius",
+                  str(R_MAX), "--plot", str(plot), "--quiet"], capsys, status=1)
+    assert "residual" in err and "try" in err
+    assert list(tmp_path.iterdir()) == []
