@@ -47,6 +47,7 @@ benchmark: $(VENV)/.installed-test
 	$(BIN)/python benchmarks/bench_onebounce.py
 	$(BIN)/python benchmarks/bench_onset.py
 	$(BIN)/python benchmarks/bench_pathmemory.py
+	$(BIN)/python benchmarks/bench_periodic.py
 	$(BIN)/python benchmarks/bench_reproduce.py
 	$(BIN)/python benchmarks/bench_startup.py
 	$(BIN)/python benchmarks/bench_sweep.py

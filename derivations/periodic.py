@@ -54,7 +54,7 @@ class Periodic:
                 "trivial": list(o.trivial), "stable": o.stable, "mean_radius": m["mean_radius"],
                 "radius_range": m["radius_range"], "mean_angular_momentum": m["mean_angular_momentum"],
                 "angular_momentum_range": m["angular_momentum_range"], "lobes": m["lobes"], "shape": m["shape"],
-                "residual": o.residual}
+                "residual": o.residual, "iterations": o.iterations, "segments": o.segments}
 
     def as_json(self) -> dict:
         return {"model": self.model.name, "parameters": {n: float(v) for n, v in self.values.items()},

@@ -36,7 +36,7 @@ closes after p periods) and a shape: circle, off-centre circle (1), oval (2), tr
 changes sign), ...; the Newton residual (scaled: relative to each state's scale).
 --json: {"model", "parameters", "units", "start", "family": [{"value": null, "period", "rotation",
 "multipliers": [{"re", "im", "log_abs", "arg"}], "trivial": [i, j], "stable", "mean_radius", "radius_range":
-[lo, hi], "mean_angular_momentum", "angular_momentum_range": [lo, hi], "lobes", "shape", "residual"}],
+[lo, hi], "mean_angular_momentum", "angular_momentum_range": [lo, hi], "lobes", "shape", "residual", "iterations", "segments"}],
 "bifurcations": [], "notes"}.
 --plot FILE: the orbit in the lab frame and in the co-moving frame (PNG).
 
