@@ -81,10 +81,12 @@ def test_the_trivial_multipliers_are_one_and_the_others_match_a_finite_differenc
 
 
 def test_an_rpo_from_a_trajectory_file_equals_the_one_from_the_hopf_start(ovals, tmp_path):
+    """The file start by two-segment shooting, the Hopf start by one segment: the same orbit."""
     out = tmp_path / "run.npz"
     assert cli.main(["trajectory", "--model", "path-memory", "--set", f"Me={FAR}", "--t-max", "40", "--kick", "0.05",
                      "--max-radius", str(R_MAX), "--backend", "scipy", "--out", str(out), "--quiet"]) == 0
-    res = periodic(builtin("path-memory"), str(out), max_radius=R_MAX, Me=FAR)
+    res = periodic(builtin("path-memory"), str(out), max_radius=R_MAX, segments=2, Me=FAR)
+    assert res.orbit.segments == 2 and ovals[FAR].orbit.segments == 1
     hopf = ovals[FAR]
     assert res.period == pytest.approx(hopf.period, rel=1e-8)
     assert res.rotation == pytest.approx(hopf.rotation, rel=1e-8)
