@@ -25,7 +25,7 @@ import numpy as np
 
 from rayleigh_walker.numerics.methods import rpo
 from rayleigh_walker.theory import compiled as C
-from rayleigh_walker.theory.machinery.validation import ModelError, ParameterError, finite_real
+from rayleigh_walker.theory.machinery.validation import ParameterError, finite_real
 
 DEFAULT_DISC = 1.5                 # R_max over the circle's radius (orbit:K)
 FILE_DISC = 1.25                   # R_max over the file's largest radius after `near`
@@ -46,15 +46,7 @@ class Periodic:
 
     def point(self) -> dict:
         """The orbit as one entry of the JSON's family."""
-        o, m = self.orbit, self.orbit.measures
-        return {"value": self.value, "period": o.period, "rotation": o.rotation,
-                "multipliers": [{"re": float(r.real), "im": float(r.imag),
-                                 "log_abs": float(np.log(abs(r))) if r != 0 else -math.inf,
-                                 "arg": float(np.angle(r))} for r in o.multipliers],
-                "trivial": list(o.trivial), "stable": o.stable, "mean_radius": m["mean_radius"],
-                "radius_range": m["radius_range"], "mean_angular_momentum": m["mean_angular_momentum"],
-                "angular_momentum_range": m["angular_momentum_range"], "lobes": m["lobes"], "shape": m["shape"],
-                "residual": o.residual, "iterations": o.iterations, "segments": o.segments}
+        return entry(self.orbit, self.value)
 
     def as_json(self) -> dict:
         return {"model": self.model.name, "parameters": {n: float(v) for n, v in self.values.items()},
@@ -111,12 +103,134 @@ class Periodic:
             a.ticklabel_format(style="sci", scilimits=(-3, 3))
         fig.suptitle(f"{self.model.name}: T = {o.period:.6g}, phi = {o.rotation:.6g} rad, "
                      f"{'stable' if o.stable else 'unstable'} (units: {self.model.units})", fontsize=9)
-        fig.tight_layout()
-        if path is None:
-            return fig
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        return None
+        return _finish(fig, path)
+
+
+def _finish(fig, path):
+    """The figure laid out, then saved to path (PNG) and closed, or returned where path is None."""
+    fig.tight_layout()
+    if path is None:
+        return fig
+    fig.savefig(path, dpi=120)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return None
+
+
+def entry(o: rpo.RPO, value) -> dict:
+    """One orbit as an entry of the JSON's family (value: the continued parameter's, or None)."""
+    m = o.measures
+    return {"value": value, "period": o.period, "rotation": o.rotation,
+            "multipliers": [{"re": float(r.real), "im": float(r.imag),
+                             "log_abs": float(np.log(abs(r))) if r != 0 else -math.inf,
+                             "arg": float(np.angle(r))} for r in o.multipliers],
+            "trivial": list(o.trivial), "stable": o.stable, "mean_radius": m["mean_radius"],
+            "radius_range": m["radius_range"], "mean_angular_momentum": m["mean_angular_momentum"],
+            "angular_momentum_range": m["angular_momentum_range"], "lobes": m["lobes"], "shape": m["shape"],
+            "residual": o.residual, "iterations": o.iterations, "segments": o.segments}
+
+
+@dataclass
+class PeriodicFamily:
+    """A family of RPOs followed in one parameter (`continue_family`): its points (dicts with "value" and the
+    converged `rpo.RPO` "orbit"), the bifurcations located on it, the start and the notes."""
+
+    model: C.CompiledModel
+    values: dict
+    name: str
+    range: tuple
+    start: Periodic
+    points: list
+    bifurcations: list
+    notes: list = field(default_factory=list)
+
+    @property
+    def family(self) -> list:
+        return [entry(p["orbit"], p["value"]) for p in self.points]
+
+    def as_json(self) -> dict:
+        bif = [{"kind": b["kind"], "value": b["value"],
+                "multiplier": None if b["multiplier"] is None else {"re": float(complex(b["multiplier"]).real),
+                                                                   "im": float(complex(b["multiplier"]).imag)}}
+               for b in self.bifurcations]
+        return {"model": self.model.name, "parameters": {n: float(v) for n, v in self.values.items()},
+                "units": self.model.units, "start": self.start.start,
+                "continue": {"name": self.name, "lo": self.range[0], "hi": self.range[1]},
+                "family": self.family, "bifurcations": bif, "notes": list(self.notes)}
+
+    def summary(self) -> str:
+        lines = [f"model {self.model.name}: the family of {self.start.start} in {self.name} over "
+                 f"[{self.range[0]:g}, {self.range[1]:g}], {len(self.points)} orbits"]
+        for e in self.family:
+            lines.append(f"  {self.name} = {e['value']:.8g}: {e['shape']}, {'stable' if e['stable'] else 'unstable'}, "
+                         f"T = {e['period']:.8g}, r in [{e['radius_range'][0]:.6g}, {e['radius_range'][1]:.6g}]")
+        for b in self.bifurcations:
+            lines.append(f"  {b['kind']} at {self.name} = {b['value']:.8g}")
+        return "\n".join(lines + [f"  note: {n}" for n in self.notes])
+
+    def plot(self, path: str | None = None):
+        """The radius range against the parameter (stable solid, unstable dashed), bifurcations marked; saved to
+        path (PNG) or returned as a matplotlib figure."""
+        import matplotlib
+        if path is not None:
+            matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fam = self.family
+        v = np.array([e["value"] for e in fam])
+        lo = np.array([e["radius_range"][0] for e in fam])
+        hi = np.array([e["radius_range"][1] for e in fam])
+        stable = np.array([e["stable"] for e in fam])
+        fig, ax = plt.subplots(figsize=(6.4, 4.4))
+        for i in range(len(fam) - 1):
+            style = "-" if stable[i] and stable[i + 1] else "--"
+            for r in (lo, hi):
+                ax.plot(v[i:i + 2], r[i:i + 2], style, color="C0")
+        marks = {"fold": "s", "period-doubling": "D", "neimark-sacker": "^", "hopf": "o"}
+        for b in self.bifurcations:
+            ax.axvline(b["value"], color="0.7", lw=0.6)
+            ax.plot([], [], marks.get(b["kind"], "x"), color="C3", label=f"{b['kind']} at {b['value']:.6g}")
+            ax.plot(b["value"], np.interp(b["value"], v, (lo + hi) / 2), marks.get(b["kind"], "x"), color="C3")
+        ax.plot([], [], "-", color="C0", label="stable: radius range")
+        ax.plot([], [], "--", color="C0", label="unstable")
+        ax.set_xlabel(self.name)
+        ax.set_ylabel("radius range (min, max)")
+        ax.set_title(f"{self.model.name}: the family of {self.start.start} (units: {self.model.units})", fontsize=9)
+        ax.legend(fontsize=7)
+        return _finish(fig, path)
+
+
+def continue_family(model, start: str, name: str, lo: float, hi: float, points: int = 20,
+                    max_radius: float | None = None, near: float | None = None, progress=None,
+                    **values) -> PeriodicFamily:
+    """The family of the RPO that `periodic(model, start, ...)` finds at the given values, followed in the parameter
+    `name` over [lo, hi] by pseudo-arclength continuation (numerics.methods.rpo_family: about `points` orbits over
+    the range), with its folds, period doublings, Neimark-Sacker points and its Hopf end located."""
+    from rayleigh_walker.derivations.analysis import compile_model, _planar
+    from rayleigh_walker.derivations.branches import parse_range
+    from rayleigh_walker.numerics.methods import rpo_family as RF
+    from rayleigh_walker.numerics.methods.bessel import BesselSystem
+    cm = model if isinstance(model, C.CompiledModel) else compile_model(_planar(model))
+    name, lo, hi = parse_range("--continue", f"{name}={lo!r}:{hi!r}", cm.parameter_names,
+                               "NAME=LO:HI, e.g. --continue Me=18.6:20", False)
+    if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 1000:
+        raise ParameterError(f"points={points!r}: allowed: a whole number from 2 to 1000")
+    vals = cm.values(**values)
+    p0 = float(vals[name])
+    if not lo <= p0 <= hi:
+        raise ParameterError(f"--continue {name}={lo:g}:{hi:g}: the start's {name} = {p0:g} lies outside; allowed: a "
+                             f"range that holds the --set value")
+    first = periodic(cm, start, max_radius=max_radius, near=near, segments=1, **values)
+    bs = first.system
+
+    def system_at(v):
+        return BesselSystem(cm, {**vals, name: v}, bs.max_radius, orders=bs.N)
+    fam = RF.Family(system_at, p0, first.orbit)
+    out = fam.follow(first.orbit, p0, lo, hi, points, progress)
+    notes = first.notes + out["notes"] + [
+        "continuation: pseudo-arclength, single shooting; the parameter's derivative by the sensitivity equation "
+        "with df/dp a central difference of the vector field; bifurcations located by bisection in arclength "
+        f"({RF.BISECT} halvings); the hopf value where the amplitude squared extrapolates to zero"]
+    return PeriodicFamily(cm, vals, name, (lo, hi), first, out["points"], out["bifurcations"], notes)
 
 
 def parse_start(text: str):

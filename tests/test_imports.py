@@ -40,7 +40,7 @@ ALLOWED = {
     f"{D}.branches": (T, N, f"{D}.analysis", f"{D}.progress"),
     f"{D}.onset": (T, N, f"{D}.branches"),
     f"{D}.trajectories": (T, N, f"{D}.progress"),
-    f"{D}.periodic": (T, N, f"{D}.analysis", f"{D}.trajectories"),
+    f"{D}.periodic": (T, N, f"{D}.analysis", f"{D}.branches", f"{D}.trajectories"),
     f"{D}.progress": (),
     f"{D}.scripts": (f"{D}.cli",),
     f"{D}.commands": (T, N, f"{D}.analysis", f"{D}.branches", f"{D}.commands", f"{D}.ledger", f"{D}.onset",

@@ -109,6 +109,29 @@ def test_the_json_and_the_plot(ovals, tmp_path, monkeypatch, capsys):
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_continuation_down_to_the_hopf_point_which_direct_runs_confirm(ovals, monkeypatch):
+    """The oval family followed from Me = 18.7 towards lower memory (rtol 1e-9, tolerance 1e-7 to keep it short)
+    ends at a Hopf point; the circle there is stable just below it and unstable just above (its rightmost root),
+    and every point is a converged orbit with its multipliers."""
+    from rayleigh_walker.numerics.methods import memory_orbits as MO
+    from rayleigh_walker.numerics.methods import rpo_family as RF
+    from rayleigh_walker.numerics.methods.bessel import BesselSystem
+    monkeypatch.setattr(rpo, "NEWTON_TOL", 1e-7)
+    res = ovals[NEAR]
+    cm, vals, N = res.model, res.values, res.system.N
+    fam = RF.Family(lambda v: BesselSystem(cm, {**vals, "Me": v}, R_MAX, orders=N), NEAR, res.orbit, rtol=1e-9)
+    out = fam.follow(res.orbit, NEAR, 18.3, 18.75, 3, directions=(-1,))
+    assert len(out["points"]) >= 3 and all(p["orbit"].residual <= 1e-7 for p in out["points"])
+    assert all(len(p["orbit"].trivial) == 2 for p in out["points"])
+    values = [p["value"] for p in out["points"]]
+    assert values == sorted(values)                        # the oval family's memory falls towards its Hopf end
+    [hopf] = [b for b in out["bifurcations"] if b["kind"] == "hopf"]
+    assert not [b for b in out["bifurcations"] if b["kind"] != "hopf"]
+    for Me, stable in ((hopf["value"] - 0.01, True), (hopf["value"] + 0.01, False)):
+        o = MO.analysis(cm, cm.values(**{**vals, "Me": Me}))[0][0]
+        assert bool(o.stable) is stable, (Me, o.rightmost)
+
+
 def _fails(argv, capsys, status=2):
     assert cli.main(argv) == status
     err = capsys.readouterr().err
@@ -123,6 +146,10 @@ def _fails(argv, capsys, status=2):
     (["--set", "Me=19", "--start", "orbit:1", "--near", "3"], "near"),
     (["--set", "Me=19", "--start", "orbit:1", "--max-radius", "0.001"], "max-radius"),
     (["--set", "Mx=19", "--start", "orbit:1"], "Mx"),
+    (["--set", "Me=19", "--start", "orbit:1", "--continue", "Mx=18:20"], "not a parameter"),
+    (["--set", "Me=19", "--start", "orbit:1", "--continue", "Me=20:18"], "LO < HI"),
+    (["--set", "Me=19", "--start", "orbit:1", "--continue", "Me=19.5:20"], "outside"),
+    (["--set", "Me=19", "--start", "orbit:1", "--continue", "Me=18:20", "--segments", "2"], "segments"),
 ])
 def test_bad_input_is_one_line_and_exit_2_with_nothing_written(extra, needle, tmp_path, capsys):
     plot = tmp_path / "p.png"

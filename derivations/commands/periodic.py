@@ -38,7 +38,14 @@ changes sign), ...; the Newton residual (scaled: relative to each state's scale)
 "multipliers": [{"re", "im", "log_abs", "arg"}], "trivial": [i, j], "stable", "mean_radius", "radius_range":
 [lo, hi], "mean_angular_momentum", "angular_momentum_range": [lo, hi], "lobes", "shape", "residual", "iterations", "segments"}],
 "bifurcations": [], "notes"}.
---plot FILE: the orbit in the lab frame and in the co-moving frame (PNG).
+--continue NAME=LO:HI: the family followed in NAME from the orbit found at the --set value (pseudo-arclength,
+single shooting; every point a converged orbit with its multipliers); "family" holds every point with its
+"value", "bifurcations" [{"kind": fold | period-doubling | neimark-sacker | hopf, "value", "multiplier":
+{"re", "im"} | null}], each located by bisection between two points (fold: the family turns back, or a real
+multiplier through +1; period-doubling: one through -1; neimark-sacker: a complex pair leaves the unit
+circle; hopf: the family's amplitude squared extrapolates to zero, where it meets the circle).
+--plot FILE: the orbit in the lab frame and in the co-moving frame (PNG); with --continue, the radius range
+against the parameter (stable solid, unstable dashed) with the bifurcations marked.
 
 units: the model's own (SI for the path memory: m, s); sense +1 counter-clockwise.
 errors: bad input (a model without the Bessel form, a start that cannot give a family, a bad file or time) is
@@ -49,6 +56,7 @@ examples:
   rayleigh-walker periodic --model path-memory --set Me=19 --start orbit:1 --plot oval.png
   rayleigh-walker trajectory --model path-memory --set Me=19 --t-max 40 --kick 0.05 --out run.npz
   rayleigh-walker periodic --model path-memory --set Me=19 --start run.npz --near 20 --json
+  rayleigh-walker periodic --model path-memory --set Me=19 --start orbit:1 --continue Me=18.4:20 --plot family.png
 """
 
 
@@ -65,6 +73,12 @@ def add_parser(sub):
                    "chosen, > 0 (default: 1.5 x the circle's radius, or 1.25 x the file's largest radius after --near)")
     p.add_argument("--segments", type=count("segments", hi=64), metavar="M",
                    help="shooting segments (default: one per orbital period)")
+    p.add_argument("--continue", dest="continue_range", metavar="NAME=LO:HI",
+                   help="follow the family in parameter NAME over [LO, HI] (LO < HI, holding the start's value) by "
+                        "pseudo-arclength continuation, locating folds, period doublings, Neimark-Sacker points and "
+                        "the Hopf end")
+    p.add_argument("--points", type=count("points", lo=2, hi=1000), default=20, metavar="N",
+                   help="with --continue: about N orbits over the range (default 20)")
     p.add_argument("--json", action="store_true", help="print JSON (see above)")
     p.add_argument("--plot", metavar="FILE", help="write the figure (PNG)")
     return p
@@ -73,7 +87,27 @@ def add_parser(sub):
 def run(args) -> int:
     from rayleigh_walker.derivations.periodic import periodic
     given, _, cm = sweep_inputs(args)            # --plot's file, --max-radius and --set checked first
-    res = periodic(cm, args.start, max_radius=args.max_radius, near=args.near, segments=args.segments, **given)
+    if args.continue_range:
+        from rayleigh_walker.derivations.branches import parse_range
+        from rayleigh_walker.derivations.periodic import continue_family
+        from rayleigh_walker.derivations.progress import counter
+        name, lo, hi = parse_range("--continue", args.continue_range, cm.parameter_names,
+                                   "NAME=LO:HI, e.g. --continue Me=18.6:20", False)
+        if args.segments not in (None, 1):
+            from rayleigh_walker.theory.machinery.validation import ParameterError
+            raise ParameterError(f"segments={args.segments}: allowed with --continue: 1 (single shooting)")
+        with counter("continuation", args.points, unit="orbit") as tick:
+            done = []
+
+            def step():
+                done.append(1)
+                if tick:
+                    tick(min(len(done), args.points), args.points)
+            res = continue_family(cm, args.start, name, lo, hi, points=args.points, max_radius=args.max_radius,
+                                  near=args.near, progress=step, **given)
+    else:
+        res = periodic(cm, args.start, max_radius=args.max_radius, near=args.near, segments=args.segments,
+                       **given)
     if args.plot:
         atomic_figure("--plot", args.plot, res.plot)
     if args.json:

@@ -55,8 +55,8 @@ def wrap(phi: float) -> float:
 class Shooting:
     """The flow of a BesselSystem with its variational equations, and the rotation g(phi)."""
 
-    def __init__(self, bs, rtol: float = RTOL):
-        self.bs, self.rtol, self.n = bs, rtol, bs.size
+    def __init__(self, bs, rtol: float = RTOL, dfdp=None):
+        self.bs, self.rtol, self.n, self.dfdp = bs, rtol, bs.size, dfdp
         self.G = bs.generator()
 
     def g(self, phi: float) -> np.ndarray:
@@ -67,23 +67,30 @@ class Shooting:
         return self.bs._scale(z)
 
     def flow(self, z0, t: float, variational: bool = True, dense: bool = False):
-        """(z(t), M(t) or None, the solution object) from z0 over [0, t]; M = dz(t)/dz0 from V' = Df(z) V."""
+        """(z(t), M(t) or None, the solution object) from z0 over [0, t]; M = dz(t)/dz0 from V' = Df(z) V, with a
+        last column dz(t)/dp (w' = Df(z) w + df/dp(z), w(0) = 0) where the Shooting has dfdp."""
         from scipy.integrate import solve_ivp
-        n, bs = self.n, self.bs
+        n, bs, fp = self.n, self.bs, self.dfdp
         sc = self.scale(z0)
         if variational:
+            c = n + (fp is not None)
+
             def rhs(_, y):
                 z = y[:n]
-                return np.concatenate([bs.rhs(0.0, z), (bs.jacobian(z) @ y[n:].reshape(n, n)).ravel()])
-            y0 = np.concatenate([z0, np.eye(n).ravel()])
-            atol = self.rtol * np.concatenate([sc, (sc[:, None] / sc[None, :]).ravel()])
+                dV = bs.jacobian(z) @ y[n:].reshape(n, c)
+                if fp is not None:
+                    dV[:, n] += fp(z)
+                return np.concatenate([bs.rhs(0.0, z), dV.ravel()])
+            y0 = np.concatenate([z0, np.eye(n, c).ravel()])
+            cols = np.concatenate([sc, [1.0]])[:c]
+            atol = self.rtol * np.concatenate([sc, (sc[:, None] / cols[None, :]).ravel()])
         else:
             rhs, y0, atol = bs.rhs, np.asarray(z0, float), self.rtol * sc
         sol = solve_ivp(rhs, (0.0, t), y0, method="DOP853", rtol=self.rtol, atol=atol, dense_output=dense)
         if sol.status < 0:
             raise RPOError(f"DOP853 failed at t = {sol.t[-1]:.6g}: {sol.message}")
         y = sol.y[:, -1]
-        return y[:n], (y[n:].reshape(n, n) if variational else None), sol
+        return y[:n], (y[n:].reshape(n, c) if variational else None), sol
 
 
 @dataclass

@@ -1,0 +1,278 @@
+"""A family of relative periodic orbits (numerics.methods.rpo) followed in one parameter p by pseudo-arclength
+continuation, with its bifurcations located.
+
+Unknowns X = (u = z_0/D, log T, phi, q = p/|p_0|) (single shooting; D the start's state scales). A point solves the
+n shooting equations (z(T; p) - g(phi) z_0)/D = 0, the two phase conditions against the previous point (<f, du> =
+0, <G z, du> = 0, as in rpo.newton) and the arclength condition t . (X - X_pred) = 0, X_pred = X_prev + ds t, t the
+unit tangent (the null vector of the n + 2 first rows, oriented as the step before). Derivatives: the state's
+exactly (the variational equations with the generated Jacobian); the parameter's by the sensitivity equation
+w' = Df w + df/dp, with df/dp a central difference of the vector field (two Bessel systems at p (1 +- 1e-6)), not of
+the flow. ds adapts to the corrector's iterations (halved on a failure, down to DS_MIN).
+
+Every point is a converged orbit with its multipliers. Between two points:
+- fold: the tangent's q-component changes sign (the family turns back in p; a multiplier passes +1 there), except
+  where the amplitude is below twice HOPF_AMPLITUDE: p ~ p_H + c a^2 turns at a = 0, the Hopf end, not a fold;
+- period-doubling: the count of non-trivial |rho| > 1 changes through a real negative multiplier;
+- neimark-sacker: the count changes through a complex pair;
+- a real multiplier through +1 without a turn is reported as fold as well (a transcritical or pitchfork point
+  looks the same to this test).
+Each is located by bisection in the arclength between the two points (BISECT halvings: the corrector from X_A + s
+t_A), on the tangent's q-component (fold) or on log|rho| - 0 of the crossing multiplier.
+
+The family's end at a Hopf point (it meets the circle): where the relative radius amplitude (r_max - r_min)/(2
+r_mean) falls below HOPF_AMPLITUDE, the continuation stops that way, and `hopf` is the p where the amplitude squared
+(linear in p near a Hopf point) extrapolates from the last two points to zero. Units: the model's own.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rayleigh_walker.numerics.methods import rpo
+
+DS_MIN = 1e-5                   # the smallest step, relative to the first
+CORRECTOR_MAX = 8
+BISECT = 8
+HOPF_AMPLITUDE = 0.01
+FD_P = 1e-6
+
+
+class Family:
+    """The continuation of an RPO in p: system_at(p) gives the BesselSystem (same orders) at p."""
+
+    def __init__(self, system_at, p0: float, start: rpo.RPO, rtol: float = rpo.RTOL):
+        if start.segments != 1:
+            raise rpo.RPOError("continuation: single shooting only (the start has "
+                               f"{start.segments} segments); allowed: --segments 1")
+        self.system_at, self.rtol = system_at, rtol
+        self.pscale = abs(p0) if p0 else 1.0
+        bs = system_at(p0)
+        self.n = bs.size
+        self.D = rpo.Shooting(bs).scale(start.z0)
+        self.systems: dict = {}
+
+    def _shooting(self, p: float) -> rpo.Shooting:
+        key = float(p)
+        if key not in self.systems:
+            bs = self.system_at(p)
+            h = FD_P * self.pscale
+            plus, minus = self.system_at(p + h), self.system_at(p - h)
+            self.systems = {key: rpo.Shooting(bs, self.rtol,
+                                              dfdp=lambda z: (plus.rhs(0.0, z) - minus.rhs(0.0, z)) / (2 * h))}
+        return self.systems[key]
+
+    def pack(self, z0, T, phi, p) -> np.ndarray:
+        return np.concatenate([z0 / self.D, [math.log(T), phi, p / self.pscale]])
+
+    def unpack(self, X) -> tuple:
+        n = self.n
+        return X[:n] * self.D, math.exp(X[n]), float(X[n + 1]), float(X[n + 2]) * self.pscale
+
+    def equations(self, X, ref) -> tuple:
+        """(F: the n + 2 equations, J: their (n + 2) x (n + 3) Jacobian, M: the monodromy dz(T)/dz0 (unscaled),
+        the Shooting) at X, the phase conditions against ref (a state z)."""
+        n, D = self.n, self.D
+        z0, T, phi, p = self.unpack(X)
+        sh = self._shooting(p)
+        end, Mw, _ = sh.flow(z0, T)
+        M, w = Mw[:, :n], Mw[:, n]
+        g = sh.g(phi)
+        F = np.empty(n + 2)
+        F[:n] = (end - g @ z0) / D
+        J = np.zeros((n + 2, n + 3))
+        J[:n, :n] = (M - g) * (D[None, :] / D[:, None])
+        J[:n, n] = sh.bs.rhs(0.0, end) * T / D
+        J[:n, n + 1] = -(sh.G @ (g @ z0)) / D
+        J[:n, n + 2] = w * self.pscale / D
+        fz, gz = sh.bs.rhs(0.0, ref) / D, (sh.G @ ref) / D
+        fz, gz = fz / np.linalg.norm(fz), gz / np.linalg.norm(gz)
+        du = (z0 - ref) / D
+        F[n], F[n + 1] = fz @ du, gz @ du
+        J[n, :n], J[n + 1, :n] = fz, gz
+        return F, J, M, sh
+
+    @staticmethod
+    def tangent(J, prev) -> np.ndarray:
+        """The unit null vector of J ((N) x (N + 1)), oriented along prev."""
+        A = np.vstack([J, prev])
+        t = np.linalg.solve(A, np.concatenate([np.zeros(J.shape[0]), [1.0]]))
+        t = t / np.linalg.norm(t)
+        return t if t @ prev >= 0 else -t
+
+    def residual(self, X, ref) -> np.ndarray:
+        """The n + 2 equations at X by the state's flow alone (no variational equations)."""
+        n, D = self.n, self.D
+        z0, T, phi, p = self.unpack(X)
+        sh = self._shooting(p)
+        end = sh.flow(z0, T, variational=False)[0]
+        fz, gz = sh.bs.rhs(0.0, ref) / D, (sh.G @ ref) / D
+        du = (z0 - ref) / D
+        return np.concatenate([(end - sh.g(phi) @ z0) / D, [fz @ du / np.linalg.norm(fz), gz @ du / np.linalg.norm(gz)]])
+
+    def correct(self, X_pred, t, ref):
+        """Newton on the equations plus t . (X - X_pred) = 0 from X_pred, chord steps (the last Jacobian kept) while
+        the residual falls at least fourfold a step; (X, point dict) or None on failure. The point's multipliers and
+        tangent are from the Jacobian at the converged X."""
+        X = X_pred.copy()
+        F, J, M, sh = self.equations(X, ref)
+        fresh, last = True, math.inf
+        for it in range(1, CORRECTOR_MAX + 1):
+            res = float(np.max(np.abs(np.concatenate([F, [t @ (X - X_pred)]]))))
+            if not np.isfinite(res):
+                return None
+            if res <= rpo.NEWTON_TOL:
+                if not fresh:
+                    F, J, M, sh = self.equations(X, ref)
+                return X, self._point(X, J, M, sh, res, it, t)
+            if not fresh and res > last / 4:
+                F, J, M, sh = self.equations(X, ref)
+                fresh = True
+                continue
+            try:
+                step = np.linalg.solve(np.vstack([J, t]), -np.concatenate([F, [t @ (X - X_pred)]]))
+            except np.linalg.LinAlgError:
+                return None
+            if not np.all(np.isfinite(step)) or np.max(np.abs(step)) > 0.5:
+                return None
+            X, last = X + step, res
+            F, fresh = self.residual(X, ref), False
+        return None
+
+    def _point(self, X, J, M, sh, residual, iterations, t_prev) -> dict:
+        z0, T, phi, p = self.unpack(X)
+        mono = sh.g(-phi) @ M
+        rho, vecs = np.linalg.eig(mono)
+        trivial = rpo._trivial(rho, vecs, sh.bs.rhs(0.0, z0), sh.G @ z0, self.D)
+        o = rpo.RPO(z0, T, rpo.wrap(phi), rho, trivial, residual, iterations, 1, mono)
+        o.measures = rpo.measures(sh, o)
+        swept = o.measures["swept_angle"]
+        o.rotation = float(phi + 2 * math.pi * round((swept - phi) / (2 * math.pi)))
+        return {"value": p, "orbit": o, "X": X, "tangent": self.tangent(J, t_prev)}
+
+    def follow(self, start: rpo.RPO, p0: float, lo: float, hi: float, steps: int, progress=None,
+               directions=(-1, 1)) -> dict:
+        """From the start within [lo, hi] both ways (directions: -1 first towards lower p, +1 higher), about `steps`
+        points over the range; {points (in increasing arclength, from the lo side), bifurcations, notes}."""
+        X0 = self.pack(start.z0, start.period, start.rotation, p0)
+        F, J, M, sh = self.equations(X0, start.z0)
+        e = np.zeros(self.n + 3)
+        e[-1] = 1.0
+        first = self._point(X0, J, M, sh, start.residual, start.iterations, e)
+        branches, notes, bifurcations = [], [], []
+        for direction in directions:
+            t0 = direction * first["tangent"]
+            dq = (hi - lo) / self.pscale / steps
+            ds = dq / max(abs(t0[-1]), 1e-3)
+            pts, why = self._branch(dict(first, tangent=t0), ds, lo, hi, steps, progress)
+            branches.append(pts)
+            notes.append(f"towards {'lower' if direction < 0 else 'higher'} values: {why}")
+        # one list in increasing arclength from the lo side: the first way's points reversed, their tangents too
+        ways = dict(zip(directions, branches))
+        down = [dict(pt, tangent=-pt["tangent"]) for pt in ways[-1][::-1]] if -1 in ways else [first]
+        points = down + ways.get(1, [first])[1:]
+        for a, b in zip(points, points[1:]):
+            found = self._between(a, b)
+            if found:
+                bifurcations.append(found)
+        for pts in branches:
+            hopf = self._hopf(pts)
+            if hopf:
+                bifurcations.append(hopf)
+        return {"points": points, "bifurcations": bifurcations, "notes": notes}
+
+    def _branch(self, first, ds, lo, hi, steps, progress) -> tuple:
+        pts, ds0 = [first], ds
+        while len(pts) < 4 * steps:
+            a = pts[-1]
+            out = None
+            while ds >= DS_MIN * ds0:
+                out = self.correct(a["X"] + ds * a["tangent"], a["tangent"], a["orbit"].z0)
+                if out:
+                    break
+                ds /= 2
+            if not out:
+                return pts, f"the corrector failed at the smallest step, at {a['value']:.6g}"
+            X, b = out
+            b["ds"] = ds
+            if b["tangent"] @ a["tangent"] < 0:
+                b["tangent"] = -b["tangent"]
+            pts.append(b)
+            if progress:
+                progress()
+            if not lo <= b["value"] <= hi:
+                return pts, f"left [{lo:g}, {hi:g}] at {b['value']:.6g}"
+            if _amplitude(b["orbit"]) < HOPF_AMPLITUDE:
+                return pts, f"the orbit's relative amplitude fell below {HOPF_AMPLITUDE:g} at {b['value']:.6g}"
+            if b["orbit"].iterations <= 3:
+                ds = min(ds * 1.5, 4 * ds0)
+        return pts, f"stopped after {len(pts)} points"
+
+    def _between(self, a, b):
+        """The bifurcation between two neighbouring points, located, or None."""
+        qa, qb = a["tangent"][-1], b["tangent"][-1]
+        near_hopf = min(_amplitude(a["orbit"]), _amplitude(b["orbit"])) < 2 * HOPF_AMPLITUDE
+        if qa * qb < 0 and not near_hopf:
+            s = self._bisect(a, b, lambda pt: pt["tangent"][-1])
+            if s:
+                return {"kind": "fold", "value": s["value"], "multiplier": _nearest(s["orbit"], 1.0)}
+        ua, ub = _unstable(a["orbit"]), _unstable(b["orbit"])
+        if ua == ub:
+            return None
+        rho = _critical(b["orbit"])
+        kind = ("neimark-sacker" if abs(rho.imag) > 1e-6 else "period-doubling" if rho.real < 0 else "fold")
+        s = self._bisect(a, b, lambda pt: math.log(abs(_critical(pt["orbit"], rho))))
+        if not s:
+            return None
+        return {"kind": kind, "value": s["value"], "multiplier": _critical(s["orbit"], rho)}
+
+    def _bisect(self, a, b, test):
+        """The point on the arc from a to b where test changes sign (BISECT halvings of the arclength)."""
+        fa = test(a)
+        s0, s1 = 0.0, float(np.linalg.norm(b["X"] - a["X"]))
+        best = None
+        for _ in range(BISECT):
+            s = 0.5 * (s0 + s1)
+            out = self.correct(a["X"] + s * a["tangent"], a["tangent"], a["orbit"].z0)
+            if not out:
+                return best
+            best = out[1]
+            if best["tangent"] @ a["tangent"] < 0:
+                best["tangent"] = -best["tangent"]
+            if (test(best) > 0) == (fa > 0):
+                s0 = s
+            else:
+                s1 = s
+        return best
+
+    @staticmethod
+    def _hopf(pts):
+        """The Hopf point at the end of one way, where the amplitude squared extrapolates to zero (or None)."""
+        if len(pts) < 2 or _amplitude(pts[-1]["orbit"]) >= 2 * HOPF_AMPLITUDE:
+            return None
+        (pa, aa), (pb, ab) = [(p["value"], _amplitude(p["orbit"]) ** 2) for p in pts[-2:]]
+        if ab >= aa:
+            return None
+        value = pb - ab * (pb - pa) / (ab - aa)
+        return {"kind": "hopf", "value": float(value), "multiplier": None}
+
+
+def _amplitude(o: rpo.RPO) -> float:
+    lo, hi = o.measures["radius_range"]
+    return (hi - lo) / (2 * o.measures["mean_radius"])
+
+
+def _unstable(o: rpo.RPO) -> int:
+    return sum(1 for r in o.nontrivial() if abs(r) > 1)
+
+
+def _critical(o: rpo.RPO, like: complex | None = None) -> complex:
+    """The non-trivial multiplier nearest the unit circle (or nearest `like`)."""
+    rs = o.nontrivial()
+    if like is None:
+        return min(rs, key=lambda r: abs(abs(r) - 1))
+    return min(rs, key=lambda r: abs(r - like))
+
+
+def _nearest(o: rpo.RPO, value: complex) -> complex:
+    return min(o.nontrivial(), key=lambda r: abs(r - value))
