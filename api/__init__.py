@@ -1,6 +1,6 @@
 """rayleigh-walker: a model in, the whole analysis out, for rotation-equivariant planar walkers.
 
-    from rayleigh_walker import PlanarModel, analyze, load_model, models
+    from rayleigh_walker import PlanarModel, analyze, load_model, models, periodic
     result = analyze(models.get("rayleigh"), Gamma=25.5)     # or analyze(load_model("my_model.py"), c=0.5)
     result.as_json(); result.summary(); result                # the last displays as LaTeX in a notebook
     oval = periodic(models.get("path-memory"), "orbit:1", Me=19)   # a relative periodic orbit: oval.period, .plot()
@@ -22,6 +22,8 @@ _EXPORTS = {
     "Analysis": ("rayleigh_walker.derivations.analysis", "Analysis"),
     "periodic": ("rayleigh_walker.derivations.periodic", "periodic"),
     "Periodic": ("rayleigh_walker.derivations.periodic", "Periodic"),
+    "continue_family": ("rayleigh_walker.derivations.periodic", "continue_family"),
+    "PeriodicFamily": ("rayleigh_walker.derivations.periodic", "PeriodicFamily"),
 }
 __all__ = sorted(_EXPORTS)
 

@@ -11,6 +11,10 @@ time rebuilt from the recorded past.
 max_radius: the disc r <= R_max for which the Bessel orders are chosen (default 1.5 times the circle's radius, or
 1.25 times the largest radius of the file after `near`); an orbit that leaves it is refused (RPOError).
 
+`continue_family(model, start, name, lo, hi, points, **values)`: that orbit's family followed in one parameter
+(numerics.methods.rpo_family), with its bifurcations; `PeriodicFamily` (as_json, summary, plot: the radius range
+against the parameter).
+
 Result: `Periodic`, with the JSON's fields (`as_json()`: model, parameters, family [one orbit, value null],
 bifurcations [], notes), `summary()` and `plot(path)`: the orbit in the lab frame and in the co-moving frame. Units:
 the model's own; sense +1 counter-clockwise; multipliers rho with log|rho| and arg rho; L = x v_y - y v_x per unit

@@ -95,7 +95,8 @@ class Shooting:
 
 @dataclass
 class RPO:
-    """A converged relative periodic orbit: z_0 (the state at t = 0), period T, rotation phi (in (-pi, pi]), the
+    """A converged relative periodic orbit: z_0 (the state at t = 0), period T, rotation phi (the representative of
+    phi mod 2 pi nearest the angle the drop sweeps in one period), the
     multipliers (eigenvalues of g(-phi) M), the indices of the two trivial ones, the scaled Newton residual, the
     iterations and segments, and its measures over one period (`measures`)."""
 
