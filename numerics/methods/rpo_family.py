@@ -4,7 +4,8 @@ continuation, with its bifurcations located.
 Unknowns X = (u = z_0/D, log T, phi, q = p/|p_0|) (single shooting; D the start's state scales). A point solves the
 n shooting equations (z(T; p) - g(phi) z_0)/D = 0, the two phase conditions against the previous point (<f, du> =
 0, <G z, du> = 0, as in rpo.newton) and the arclength condition t . (X - X_pred) = 0, X_pred = X_prev + ds t, t the
-unit tangent (the null vector of the n + 2 first rows, oriented as the step before). Derivatives: the state's
+unit tangent (the null vector of the n + 2 first rows, oriented as the step before); a step moves p by at most
+(hi - lo)/points. Derivatives: the state's
 exactly (the variational equations with the generated Jacobian); the parameter's by the sensitivity equation
 w' = Df w + df/dp, with df/dp a central difference of the vector field (two Bessel systems at p (1 +- 1e-6)), not of
 the flow. ds adapts to the corrector's iterations (halved on a failure, down to DS_MIN).
@@ -164,7 +165,7 @@ class Family:
             t0 = direction * first["tangent"]
             dq = (hi - lo) / self.pscale / steps
             ds = dq / max(abs(t0[-1]), 1e-3)
-            pts, why = self._branch(dict(first, tangent=t0), ds, lo, hi, steps, progress)
+            pts, why = self._branch(dict(first, tangent=t0), ds, dq, lo, hi, steps, progress)
             branches.append(pts)
             notes.append(f"towards {'lower' if direction < 0 else 'higher'} values: {why}")
         # one list in increasing arclength from the lo side: the first way's points reversed, their tangents too
@@ -181,7 +182,9 @@ class Family:
                 bifurcations.append(hopf)
         return {"points": points, "bifurcations": bifurcations, "notes": notes}
 
-    def _branch(self, first, ds, lo, hi, steps, progress) -> tuple:
+    def _branch(self, first, ds, dq, lo, hi, steps, progress) -> tuple:
+        """One way from `first`: each step at most dq (scaled) in the parameter, so about `steps` points over the
+        range where the family is monotone in p; halved where the corrector fails, grown back after easy ones."""
         pts, ds0 = [first], ds
         while len(pts) < 4 * steps:
             a = pts[-1]
@@ -205,7 +208,8 @@ class Family:
             if _amplitude(b["orbit"]) < HOPF_AMPLITUDE:
                 return pts, f"the orbit's relative amplitude fell below {HOPF_AMPLITUDE:g} at {b['value']:.6g}"
             if b["orbit"].iterations <= 3:
-                ds = min(ds * 1.5, 4 * ds0)
+                ds = ds * 1.5
+            ds = min(ds, dq / max(abs(b["tangent"][-1]), 1e-3), 4 * ds0)
         return pts, f"stopped after {len(pts)} points"
 
     def _between(self, a, b):
