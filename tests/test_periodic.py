@@ -32,7 +32,7 @@ def _root(res) -> complex:
     cm = res.model
     o = MO.analysis(cm, res.values, stability=False)[0][0]
     spec = res.system.circle_spectrum(o.radius, o.speed, o.sense)
-    return rpo.critical_pair(spec, o.radius, o.speed, max(o.orbital_frequency, res.system.alpha))[1]
+    return rpo.critical_pair(spec, max(o.orbital_frequency, res.system.alpha))[1]
 
 
 def test_ovals_near_the_hopf_point_have_its_period_and_a_square_root_amplitude(ovals):

@@ -287,9 +287,9 @@ def comoving(t, x, y, o: RPO) -> tuple:
 
 # --- starts ----------------------------------------------------------------------------------------------------
 
-def critical_pair(spec, radius: float, speed: float, scale: float):
-    """The index of the rightmost eigenvalue with Im > 0 of a CircleSpectrum, or None; the neutral ones (|s| below
-    1e-6 of the scale) left out."""
+def critical_pair(spec, scale: float):
+    """(index, s) of the rightmost eigenvalue of a CircleSpectrum, the rotation root (|s| below 1e-6 of the scale)
+    left out: one of the critical pair where the circle loses stability through a complex pair."""
     ev = spec.eigenvalues
     keep = [i for i, e in enumerate(ev) if abs(e) > 1e-6 * scale]
     right = max(keep, key=lambda i: ev[i].real)
@@ -306,7 +306,7 @@ def hopf_guess(bs, radius: float, speed: float, sense: int) -> tuple:
     unstable through a complex pair."""
     spec = bs.circle_spectrum(radius, speed, sense)
     W = speed / radius
-    i, s = critical_pair(spec, radius, speed, max(W, bs.alpha))
+    i, s = critical_pair(spec, max(W, bs.alpha))
     if s.real <= 0:
         raise ParameterError(f"the circle R = {radius:.6g} is stable here (rightmost root {s.real:+.4g}"
                              f"{s.imag:+.4g}i): no family is born at a Hopf point past these parameters; allowed: "
