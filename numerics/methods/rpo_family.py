@@ -10,7 +10,8 @@ exactly (the variational equations with the generated Jacobian); the parameter's
 w' = Df w + df/dp, with df/dp a central difference of the vector field (two Bessel systems at p (1 +- 1e-6)), not of
 the flow. ds adapts to the corrector's iterations (halved on a failure, down to DS_MIN).
 
-Every point is a converged orbit with its multipliers. Between two points:
+Every point is a converged orbit with its multipliers, inside the disc of the Bessel orders (a way stops where an
+orbit leaves it). Between two points:
 - fold: the tangent's q-component changes sign (the family turns back in p; a multiplier passes +1 there), except
   where the amplitude is below twice HOPF_AMPLITUDE: p ~ p_H + c a^2 turns at a = 0, the Hopf end, not a fold;
 - period-doubling: the count of non-trivial |rho| > 1 changes through a real negative multiplier;
@@ -49,7 +50,7 @@ class Family:
         self.system_at, self.rtol = system_at, rtol
         self.pscale = abs(p0) if p0 else 1.0
         bs = system_at(p0)
-        self.n = bs.size
+        self.n, self.max_radius = bs.size, bs.max_radius
         self.D = rpo.Shooting(bs).scale(start.z0)
         self.systems: dict = {}
 
@@ -205,6 +206,10 @@ class Family:
                 progress()
             if not lo <= b["value"] <= hi:
                 return pts, f"left [{lo:g}, {hi:g}] at {b['value']:.6g}"
+            if b["orbit"].measures["radius_range"][1] > self.max_radius:
+                pts.pop()
+                return pts, (f"the orbit at {b['value']:.6g} reaches r = {b['orbit'].measures['radius_range'][1]:.6g}, "
+                             f"beyond max-radius {self.max_radius:.6g} (run again with a larger one)")
             if _amplitude(b["orbit"]) < HOPF_AMPLITUDE:
                 return pts, f"the orbit's relative amplitude fell below {HOPF_AMPLITUDE:g} at {b['value']:.6g}"
             if b["orbit"].iterations <= 3:
