@@ -111,7 +111,7 @@ def test_the_json_and_the_plot(ovals, tmp_path, monkeypatch, capsys):
 
 def test_continuation_down_to_the_hopf_point_which_direct_runs_confirm(ovals, monkeypatch):
     """The oval family followed from Me = 18.7 towards lower memory (rtol 1e-9, tolerance 1e-7 to keep it short)
-    ends at a Hopf point; the circle there is stable just below it and unstable just above (its rightmost root),
+    ends at a Hopf point; the circle is stable 1e-3 below it and unstable 1e-3 above (its rightmost root),
     and every point is a converged orbit with its multipliers."""
     from rayleigh_walker.numerics.methods import memory_orbits as MO
     from rayleigh_walker.numerics.methods import rpo_family as RF
@@ -127,7 +127,7 @@ def test_continuation_down_to_the_hopf_point_which_direct_runs_confirm(ovals, mo
     assert values == sorted(values)                        # the oval family's memory falls towards its Hopf end
     [hopf] = [b for b in out["bifurcations"] if b["kind"] == "hopf"]
     assert not [b for b in out["bifurcations"] if b["kind"] != "hopf"]
-    for Me, stable in ((hopf["value"] - 0.01, True), (hopf["value"] + 0.01, False)):
+    for Me, stable in ((hopf["value"] - 1e-3, True), (hopf["value"] + 1e-3, False)):
         o = MO.analysis(cm, cm.values(**{**vals, "Me": Me}))[0][0]
         assert bool(o.stable) is stable, (Me, o.rightmost)
 
