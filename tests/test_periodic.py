@@ -54,6 +54,14 @@ def test_ovals_near_the_hopf_point_have_its_period_and_a_square_root_amplitude(o
     assert amps[1] / amps[0] == pytest.approx(math.sqrt(rates[1] / rates[0]), rel=0.02)
 
 
+def test_a_trefoil_is_born_where_the_radius_oscillates_about_three_times_a_revolution():
+    """At Me = 27.81 the 4.39 mm circle (analyze's third of sense +1 at Me = 28.1) loses stability through a pair at
+    |Im s|/Omega = 2.81 (`onset`): just past it the family's radius oscillates three times a revolution."""
+    res = periodic(builtin("path-memory"), "orbit:3", max_radius=0.0055, Me=28.1)
+    assert res.shape == "trefoil" and res.lobes == 3 and res.stable
+    assert 2 * math.pi / 3.5 < res.rotation < 2 * math.pi / 2.5
+
+
 def test_the_trivial_multipliers_are_one_and_the_others_match_a_finite_difference_monodromy(ovals):
     res = ovals[FAR]
     o, bs = res.orbit, res.system
