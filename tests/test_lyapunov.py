@@ -2,6 +2,7 @@
 differences and the generated force Jacobian, a stable circular orbit's exponents against its characteristic roots,
 independence of the initial tangent vectors, a chaotic case, and the CLI's bad input."""
 import json
+import math
 
 import numpy as np
 import pytest
@@ -117,3 +118,22 @@ def test_cli_json_and_plot(tmp_path, capsys):
     assert cli.main(argv) == 0
     res = json.loads(capsys.readouterr().out)
     assert res["skip"] == 0.4 and len(res["exponents"]) == 2 and plot.stat().st_size > 1000
+
+
+@pytest.mark.slow
+def test_at_a_stable_rpo_the_exponents_are_the_logs_of_its_multipliers_over_its_period(memory):
+    """Started on the stable oval of periodic (Me = 19), Benettin's exponents equal log|rho|/T of the oval's Floquet
+    multipliers (numerics.methods.rpo, from the variational equations over one period): the two trivial ones 0 and
+    the largest non-trivial one log|rho_max|/T, each within its spread."""
+    from rayleigh_walker.derivations.periodic import periodic
+    oval = periodic(memory, "orbit:1", Me=19.0)
+    o, bs = oval.orbit, oval.system
+    T = o.period
+    expected = math.log(max(abs(r) for r in o.nontrivial())) / T
+    D = bs._scale(o.z0)
+    jac = bs.jacobian(o.z0) / D[:, None] * D[None, :]
+    interval, _ = LY.interval_for(jac, 24 * T)
+    rec = LY.benettin(bs.rhs, bs.tangent, o.z0, 28 * T, 3, interval, skip=4 * T, rtol=1e-9, scale=D)
+    exps, spread = np.sort(rec.exponents)[::-1], rec.spread[np.argsort(rec.exponents)[::-1]]
+    assert abs(exps[0]) < max(3 * spread[0], 1e-3) and abs(exps[1]) < max(3 * spread[1], 1e-3), (exps, spread)
+    assert abs(exps[2] - expected) < max(3 * spread[2], 0.02 * abs(expected)), (exps[2], spread[2], expected)
