@@ -478,3 +478,51 @@ def _finish(fig, ax, folder, name, xlabel, ylabel, title):
     ax.set_title(title, fontsize=8)
     ax.legend(fontsize=7)
     _save(fig, folder, name)
+
+
+# --- the orbit diagram of the stated drop in its well, run ahead -------------------------------------------------
+
+#: the built-in path memory in its well at its default drop and stiffness: Me over [10, 80] at 8 values, one run of
+#: 30 s each from its first orbit kicked by 1% in radius (the disc r <= 0.022 m), the maxima of r after 15 s and
+#: lambda_max of the same run (`rayleigh-walker orbit-diagram --model path-memory --vary Me=10:80:8 --t-max 30
+#: --skip 15 --kick 0.01 --max-radius 0.022 --lyapunov`): about 25 s on one core
+ORBIT_DIAGRAM = {"source": ("builtin", "path-memory"), "vary": ("Me", 10.0, 80.0, 8),
+                 "options": {"t_max": 30.0, "skip": 15.0, "kick": 0.01, "max_radius": 0.022, "lyapunov": True,
+                             "start": "orbit:1"}}
+_ORBIT_DIAGRAM = None       # the run ahead (numerics.methods.parallel.Ahead), made on first use
+
+
+def _orbit_diagram_job(_=None) -> dict:
+    """The orbit diagram's run (derivations.chaos.orbit_diagram, its values serially where it runs)."""
+    from rayleigh_walker.derivations import chaos
+    d = ORBIT_DIAGRAM
+    return chaos.orbit_diagram(d["source"], d["vary"], {}, dict(d["options"]), executor=None)
+
+
+def _orbit_diagram_ahead():
+    global _ORBIT_DIAGRAM
+    if _ORBIT_DIAGRAM is None:
+        from rayleigh_walker.numerics.methods import parallel
+        _ORBIT_DIAGRAM = parallel.Ahead()
+    return _ORBIT_DIAGRAM
+
+
+def start_ahead() -> None:
+    """Start the orbit diagram's run beside this process (a second core, or the executor the CLI set); the figure
+    collects it (or runs it here when nothing was started)."""
+    _orbit_diagram_ahead().start(_orbit_diagram_job, None)
+
+
+def cancel_ahead() -> None:
+    if _ORBIT_DIAGRAM is not None:
+        _ORBIT_DIAGRAM.cancel()
+
+
+@figure("pathmemory_orbit_diagram.png")
+def fig_pm_orbit_diagram(folder, **_):
+    """The route to chaos of the stated drop in its well (ORBIT_DIAGRAM): the local maxima of r against Me, and
+    lambda_max below on the same axis (derivations.chaos.plot_diagram, as `orbit-diagram --plot`)."""
+    from rayleigh_walker.derivations import chaos
+    got = _orbit_diagram_ahead().collect()
+    res = got[0] if got else _orbit_diagram_job()
+    chaos.plot_diagram(res, os.path.join(folder, "pathmemory_orbit_diagram.png"), "SI: m, s (lambda_max in 1/s)")

@@ -27,6 +27,11 @@ holds at the end of every block of the run's second half and the exponent is 0 w
 (`persistent_trivial`). Near a circular orbit the time shift and the rotation are one direction (f = Omega G z on
 the circle): within PARALLEL they are named together.
 Units: the field's own; exponents in its inverse time unit, in descending order.
+
+Why written here: scipy has no Lyapunov spectrum, and the Python packages that give one (nolds, for instance)
+estimate it from a time series, not from an exact tangent flow; DynamicalSystems.jl's `lyapunovspectrum` does
+what this module does, in Julia. The numerical parts are libraries: scipy's DOP853 (with its dense output and
+event location) and numpy's QR; this module only orders them.
 """
 from __future__ import annotations
 

@@ -23,6 +23,12 @@ Starts: `hopf_guess` (a circular orbit past its Hopf point: the fixed point of t
 critical eigenvector, with the period 2 pi/|Im s| and the rotation sense Omega T) and `recurrence_guess` (a recorded
 path: its near-recurrence modulo rotation, the amplitudes at the start rebuilt from the recorded past by
 quadrature). Units: the model's own; sense +1 counter-clockwise.
+
+Why written here: scipy has no periodic-orbit solver. scipy.integrate.solve_bvp (collocation, with unknown
+parameters) could pose z(1) = g(phi) z(0) and the phase conditions as boundary conditions, but it gives no
+monodromy matrix, and the Floquet multipliers need the variational flow anyway; with that flow, Newton on the
+shooting map is a few lines around scipy's DOP853 and LAPACK (scipy.linalg.lu_factor, numpy's eig). AUTO and
+BifurcationKit.jl, which do this for ODEs, are not Python libraries that can take this generated vector field.
 """
 from __future__ import annotations
 

@@ -24,6 +24,10 @@ t_A), on the tangent's q-component (fold) or on log|rho| - 0 of the crossing mul
 The family's end at a Hopf point (it meets the circle): where the relative radius amplitude (r_max - r_min)/(2
 r_mean) falls below HOPF_AMPLITUDE, the continuation stops that way, and `hopf` is the p where the amplitude squared
 (linear in p near a Hopf point) extrapolates from the last two points to zero. Units: the model's own.
+
+Why written here: pseudo-arclength continuation of periodic orbits with bifurcation detection is in AUTO, MATCONT
+and BifurcationKit.jl (Fortran, MATLAB, Julia); no maintained Python library offers it for a vector field given
+as Python callables (PyDSTool's interface to AUTO is no longer maintained). The corrector is rpo's shooting.
 """
 from __future__ import annotations
 
