@@ -4,7 +4,8 @@ trajectory: a memory model (built in or a file) from a start. Method `auto` (the
 (numerics.methods.modes: an ODE of 4 + 2N states) where the integrand is c grad J_0(k |x - x_s|), else the
 history integrator (numerics.methods.history: RK4 at a fixed step with the stored past, any integrand and weight),
 and says which ran and why (meta "method", "method_reason"); `modes` and `history` force one, the history
-integrator being the independent reference of the modes. The mode ODE runs on scipy's DOP853 or, where JAX and
+integrator being the independent reference of the modes; `bessel` runs the Bessel mode form about the origin
+(numerics.methods.bessel: the amplitudes of J_n(k r) cos, sin n theta, scipy's DOP853), where the model has it. The mode ODE runs on scipy's DOP853 or, where JAX and
 diffrax are installed (backend "auto" picks it), on diffrax's Dopri8 compiled by JAX. Starts: `orbit:K`, the
 K-th orbit of `analyze`'s list for these parameters (sense +1 first, then -1, each ascending in radius; 1-based)
 with its exact past; `still`, a drop at a position and velocity on a calm bath (no past).
@@ -95,6 +96,11 @@ def initial_state(system, st: dict):
     return s0
 
 
+#: trajectory's methods: auto (modes where they apply, else history), the plane-wave modes, the Bessel modes about
+#: the origin (numerics.methods.bessel, where the model has that form), the history integrator
+METHODS = ("auto", "modes", "bessel", "history")
+
+
 def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.0), velocity=(0.0, 0.0),
         kick: float = 0.0, max_radius: float | None = None, method: str = "auto", rtol: float = 1e-10,
         samples_per_second: float = 10.0, progress=None, backend: str = "auto",
@@ -115,8 +121,8 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
     n = int(math.ceil(t_max * sps))
     if n > 10**8:
         raise ParameterError(f"samples-per-second={sps!r}: {n} samples over t-max; allowed: at most 1e8 samples")
-    if method not in ("auto", "modes", "history"):
-        raise ParameterError(f"method={method!r}: allowed: auto, modes, history")
+    if method not in METHODS:
+        raise ParameterError(f"method={method!r}: allowed: {', '.join(METHODS)}")
     st = resolve_start(cm, values, start, position, velocity, kick, max_radius, orbit)
     r_max = st["r_max"]
     meta = {"model": cm.name, "parameters": values, "units": cm.units, "start": start, "kick": kick,
@@ -138,6 +144,12 @@ def run(cm, given: dict, t_max: float, start: str = "orbit:1", position=(0.0, 0.
         meta |= tr.meta | {"memory_time": 1 / ms.alpha}
         t, states = tr.t, tr.states
         extra = {"amplitude_t": tr.amplitude_t, "amplitudes": tr.amplitudes}
+    elif method == "bessel":
+        from rayleigh_walker.numerics.methods.bessel import BesselSystem
+        bs = BesselSystem(cm, values, r_max)
+        tr = bs.run(initial_state(bs, st), t_max, rtol=rtol, samples=n, progress=progress)
+        meta |= tr.meta | {"memory_time": 1 / bs.alpha}
+        t, states, extra = tr.t, tr.states, {}
     else:
         start_state = None if st["orbit"] else (*st["position"], *st["velocity"])
         t, states, info = _history(cm, values, st["orbit"], start_state, kick, t_max, n, r_max, progress)

@@ -125,6 +125,27 @@ def test_trajectory_and_statistics_commands(tmp_path):
         assert f["window_mean_radius"].size == sum(s["windows"] for s in stats["states"])
 
 
+def test_trajectory_method_bessel_follows_the_plane_wave_modes_from_the_same_kicked_start(tmp_path):
+    """`trajectory --method bessel` (the Bessel modes about the well's centre) and `--method modes` (plane waves, on
+    scipy's DOP853) from the same kicked orbit at Me = 20 over 3 s: both forms' force errors lie below their derived
+    bounds, so the paths agree to the integrators' tolerance (1e-7 of the radius)."""
+    files = {}
+    for method in ("bessel", "modes"):
+        files[method] = tmp_path / f"{method}.npz"
+        res = _cli("trajectory", "--model", "path-memory", "--set", "Me=20", "--t-max", "3", "--kick", "0.01",
+                   "--method", method, "--backend", "scipy", "--out", str(files[method]), "--json", "--quiet")
+        assert res.returncode == 0, res.stderr
+        meta = json.loads(res.stdout)
+        assert meta["method"] == method
+    assert meta["orbit"]["radius"] > 0
+    with np.load(files["bessel"]) as b, np.load(files["modes"]) as m:
+        assert np.array_equal(b["t"], m["t"])
+        gap = max(np.max(np.abs(b[k] - m[k])) for k in ("x", "y"))
+        swing = np.max(np.abs(np.hypot(b["x"], b["y"]) / meta["orbit"]["radius"] - 1))
+    assert swing > 5e-3                          # the kick is seen
+    assert gap < 1e-7 * meta["orbit"]["radius"], gap
+
+
 @pytest.mark.parametrize("argv, what", [
     (["--t-max", "0"], "t-max"),
     (["--t-max", "5", "--start", "orbit:0"], "start"),

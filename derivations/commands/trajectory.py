@@ -42,8 +42,10 @@ def add_parser(sub):
                        formatter_class=argparse.RawDescriptionHelpFormatter, description=TRAJECTORY_HELP)
     memory_run_options(t)
     start_options(t)
-    t.add_argument("--method", choices=("auto", "modes", "history"), default="auto",
-                   help="auto (default: modes where the mode form applies, else history), modes or history")
+    t.add_argument("--method", choices=("auto", "modes", "bessel", "history"), default="auto",
+                   help="auto (default: modes where the mode form applies, else history), modes (plane waves), "
+                        "bessel (the Bessel modes about the origin, scipy's DOP853; a model with that form) or "
+                        "history")
     t.add_argument("--backend", choices=("auto", "scipy", "jax"), default="auto",
                    help="the mode ODE's integrator: scipy (DOP853), jax (diffrax Dopri8 compiled by JAX, the `fast` "
                         "extra) or auto (jax where installed; default)")
