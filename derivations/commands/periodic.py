@@ -3,9 +3,8 @@ mode form, with its Floquet multipliers (derivations.periodic)."""
 from __future__ import annotations
 
 import argparse
-import json
 
-from rayleigh_walker.derivations.commands.common import (atomic_figure, count, model_options, set_option,
+from rayleigh_walker.derivations.commands.common import (count, figure_then_json, model_options, set_option,
                                                          sweep_inputs)
 
 NAME = "periodic"
@@ -108,10 +107,6 @@ def run(args) -> int:
     else:
         res = periodic(cm, args.start, max_radius=args.max_radius, near=args.near, segments=args.segments,
                        **given)
-    if args.plot:
-        atomic_figure("--plot", args.plot, res.plot)
-    if args.json:
-        print(json.dumps(res.as_json(), indent=2))
-    else:
+    if not figure_then_json(args, res.as_json(), res.plot):
         print(res.summary())
     return 0
