@@ -139,6 +139,7 @@ def _entries(claims, beyond) -> dict:
     and onebounce_memory.json. Each is cached by codegen.cached_result, keyed by its name, its inputs, theory/,
     numerics/, derivations/ and the libraries' versions (off with --no-cache)."""
     from rayleigh_walker.numerics.studies import memory
+    drawn_with = _figure_inputs()
 
     def figure(draw):
         def compute() -> dict:
@@ -149,17 +150,26 @@ def _entries(claims, beyond) -> dict:
     out = {f"claim {c.id}": ({}, (lambda c=c: ledger_claims.evaluate(c))) for c in claims}
     out["equations.tex"] = ({}, lambda: latex.document(all_equations()))
     out |= {f"beyond {b}": ({}, fn) for b, fn in beyond.items()}
-    out |= {f"figure {n}": (_figure_inputs(), figure(fn)) for n, fn in FIGURES.items()}
+    out |= {f"figure {n}": (drawn_with, figure(fn)) for n, fn in FIGURES.items()}
     out["onebounce_memory.json"] = ({"jobs": json.loads(json.dumps(MEMORY_JOBS))},
                                     lambda: memory.table(MEMORY_JOBS))
     return out
 
 
-def _all_cached(entries: dict) -> bool:
-    return all(codegen.has_result(name, inputs, SOURCES) for name, (inputs, _) in entries.items())
+def _found(entries: dict) -> dict:
+    """{stage name: its data} of the entries the results cache holds (each read once; codegen.lookup_result)."""
+    out = {}
+    for name, (inputs, _) in entries.items():
+        hit, data = codegen.lookup_result(name, inputs, SOURCES)
+        if hit:
+            out[name] = data
+    return out
 
 
-def _cached(entries: dict, name: str):
+def _cached(entries: dict, found: dict, name: str):
+    """The entry's data: as found, else computed now and stored (codegen.cached_result)."""
+    if name in found:
+        return found[name]
     inputs, compute = entries[name]
     return codegen.cached_result(name, inputs, compute, sources=SOURCES)[0]
 
@@ -188,7 +198,8 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
              + [f"figure {n}" for n in FIGURES] + ["onebounce_memory.json"])
     tmp = tempfile.mkdtemp(prefix=".rw-report-", dir=parent)
     from rayleigh_walker.numerics.studies import memory
-    if not _all_cached(entries):                 # else nothing waits for them
+    found = _found(entries)
+    if len(found) < len(entries):                # else nothing waits for them
         memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
         ledger_pathmemory.start_ahead()          # the path-memory runs (calibrated path, orbit map, transient) too
     try:
@@ -196,22 +207,22 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
             done = {}
             for c in first:
                 say(f"claim {c.id}")
-                done[c.id] = _cached(entries, f"claim {c.id}")
+                done[c.id] = _cached(entries, found, f"claim {c.id}")
             say("equations.tex")
             tex = os.path.join(tmp, "equations.tex")
             with open(tex, "w") as f:
-                f.write(_cached(entries, "equations.tex"))
+                f.write(_cached(entries, found, "equations.tex"))
             if pdf:
                 say("equations.pdf")
                 compile_pdf(tex)
             for c in later:
                 say(f"claim {c.id}")
-                done[c.id] = _cached(entries, f"claim {c.id}")
+                done[c.id] = _cached(entries, found, f"claim {c.id}")
             rows = [done[c.id] for c in claims]
             extra = []
             for name in beyond:
                 say(f"beyond {name}")
-                extra += _cached(entries, f"beyond {name}")
+                extra += _cached(entries, found, f"beyond {name}")
             report = {"policy": verdicts.POLICY, "claims": rows, "beyond_the_paper": extra}
             with open(os.path.join(tmp, "report.json"), "w") as f:
                 json.dump(report, f, indent=2)
@@ -223,11 +234,11 @@ def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
             os.makedirs(fig_dir)
             for name in FIGURES:
                 say(f"figure {name}")
-                for f, data in _cached(entries, f"figure {name}").items():
+                for f, data in _cached(entries, found, f"figure {name}").items():
                     Path(fig_dir, f).write_bytes(base64.b64decode(data))
             say("onebounce_memory.json")
             with open(os.path.join(tmp, "onebounce_memory.json"), "w") as f:
-                json.dump(_cached(entries, "onebounce_memory.json"), f, indent=2)
+                json.dump(_cached(entries, found, "onebounce_memory.json"), f, indent=2)
         _move_into_place(tmp, target)
     finally:
         memory.cancel_background()

@@ -277,13 +277,15 @@ def _result_path(name: str, inputs: dict, sources) -> Path:
     return _folder() / "results" / (hashlib.sha256(body.encode()).hexdigest() + ".json")
 
 
-def has_result(name: str, inputs: dict, sources=()) -> bool:
-    """True where cached_result(name, inputs, ..., sources) would be answered from the cache (it is on, and an
-    entry made by the same code is there and passes its digest)."""
+def lookup_result(name: str, inputs: dict, sources=()) -> tuple:
+    """(True, data) where cached_result(name, inputs, ..., sources) would be answered from the cache (it is on, and
+    an entry made by the same code is there and passes its digest), else (False, None); computes nothing."""
     if not enabled():
-        return False
+        return False, None
     entry = _read(_result_path(name, inputs, sources))
-    return entry is not None and entry.get("name") == name
+    if entry is not None and entry.get("name") == name:
+        return True, entry["data"]
+    return False, None
 
 
 def cached_result(name: str, inputs: dict, compute: Callable, sources=()):
@@ -292,12 +294,10 @@ def cached_result(name: str, inputs: dict, compute: Callable, sources=()):
     under the folders `sources` (the code that computes it), so that any change to any of them computes anew.
     Written atomically with a digest; an entry that fails it is computed again, never trusted. Off with the
     cache (`enabled()`). Returns (data, hit)."""
-    if not enabled():
-        return compute(), False
-    path = _result_path(name, inputs, sources)
-    entry = _read(path)
-    if entry is not None and entry.get("name") == name:
-        return entry["data"], True
+    hit, data = lookup_result(name, inputs, sources)
+    if hit:
+        return data, True
     data = compute()
-    _write_atomic(path, {"name": name, "data": data})
+    if enabled():
+        _write_atomic(_result_path(name, inputs, sources), {"name": name, "data": data})
     return data, False
