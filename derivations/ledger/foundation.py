@@ -87,9 +87,11 @@ def attractor_radius(Gamma=1.0, initial=(2.0, 0.0, 0.0, 0.5), t_max=300.0):
 
 
 def circle_drift(Gamma=25.5, periods=50, sense=1) -> float:
-    """Max deviation from (cos t, s sin t) over `periods` orbits, started on the circle."""
+    """Max deviation from (cos t, s sin t) over `periods` orbits, started on the circle. LSODA: at Gamma = 25.5 the
+    radial root (~ -2 Gamma) makes the equation stiff, and DOP853 took 2.9 s a sense where LSODA at rtol 1e-12
+    takes 0.37 s (deviation 1.3e-9 against DOP853's 3e-14 at rtol 1e-10, both far below the 1e-6 checked)."""
     T = 2 * np.pi * periods
-    tr = ode.integrate(Gamma, (1.0, 0.0, 0.0, float(sense)), T, rtol=1e-10, atol=1e-12)
+    tr = ode.integrate(Gamma, (1.0, 0.0, 0.0, float(sense)), T, rtol=1e-12, atol=1e-14, method="LSODA")
     t = np.linspace(0, T, 5000)
     st = tr.sol(t)
     return float(max(np.max(np.abs(st[0] - np.cos(t))), np.max(np.abs(st[2] - sense * np.sin(t)))))

@@ -180,7 +180,18 @@ AHEAD_LEDGERS = (ledger_onebounce.__name__, ledger_pathmemory.__name__)
 
 def reproduce(out_dir: str, with_pdf: bool = True) -> list[dict]:
     """Write the report into out_dir (see the module docstring); progress on stderr as
-    derivations.progress is configured (a bar over the stages: each claim, the equations, each figure)."""
+    derivations.progress is configured (a bar over the stages: each claim, the equations, each figure).
+
+    This process's BLAS is limited to one thread throughout, as every task of numerics.methods.parallel is (and
+    the tests are): the second core is busy with the runs started ahead, and the matrices here (Hankel pencils of
+    a few hundred, Jacobians) only gain contention from a second thread: the friction study's 30 pencils and runs
+    took 10.2 s of CPU on one thread against 19.9 s on two (measured beside a second busy process)."""
+    from rayleigh_walker.numerics.methods.parallel import one_blas_thread
+    with one_blas_thread():
+        return _reproduce(out_dir, with_pdf)
+
+
+def _reproduce(out_dir: str, with_pdf: bool) -> list[dict]:
     check_writable(out_dir)
     target = os.path.abspath(out_dir)
     parent = os.path.dirname(target)

@@ -50,11 +50,18 @@ class _Task:
         self.fn = fn
 
     def __call__(self, item):
-        import numpy  # noqa: F401  (numpy's and scipy's BLAS loaded first: a limit reaches only loaded ones)
-        import scipy.linalg  # noqa: F401
-        from threadpoolctl import threadpool_limits
-        with threadpool_limits(limits=1), using(None):
+        with one_blas_thread(), using(None):
             return self.fn(item)
+
+
+@contextmanager
+def one_blas_thread():
+    """Within the block, numpy's and scipy's BLAS run on one thread (threadpoolctl), as every task does."""
+    import numpy  # noqa: F401  (numpy's and scipy's BLAS loaded first: a limit reaches only loaded ones)
+    import scipy.linalg  # noqa: F401
+    from threadpoolctl import threadpool_limits
+    with threadpool_limits(limits=1):
+        yield
 
 
 class _Serial:
