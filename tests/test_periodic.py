@@ -140,6 +140,40 @@ def test_continuation_down_to_the_hopf_point_which_direct_runs_confirm(ovals, mo
         assert bool(o.stable) is stable, (Me, o.rightmost)
 
 
+def _largest_nontrivial(o) -> complex:
+    return max(o.nontrivial(), key=abs)
+
+
+def test_continuation_locates_a_neimark_sacker_point_which_direct_runs_on_either_side_confirm():
+    """The oval family followed from Me = 20 up to 22.4 (about three points over the range) reports a Neimark-Sacker
+    point: a complex pair leaving the unit circle. Newton's method of `periodic` (rpo.newton) run at fixed Me
+    0.03 below and above the located value (about ten times the bisection's resolution), each seeded with the
+    family's point nearest it, finds the oval with every non-trivial |rho| < 1 below and a complex pair with
+    |rho| > 1 above. (`periodic`'s own starts do not reach this oval: the Hopf guess fails past Me ~ 20.5, and a
+    kicked circle leaves the disc.)"""
+    from rayleigh_walker.derivations.periodic import continue_family
+    from rayleigh_walker.numerics.methods.bessel import BesselSystem
+    cm = builtin("path-memory")
+    lo, hi = 20.0, 22.4
+    fam = continue_family(cm, "orbit:1", "Me", lo, hi, points=3, max_radius=R_MAX, Me=lo)
+    [ns] = [b for b in fam.bifurcations if b["kind"] == "neimark-sacker"]
+    assert lo < ns["value"] < hi
+    rho = complex(ns["multiplier"])
+    assert abs(abs(rho) - 1) < 1e-2 and abs(rho.imag) > 0.1
+    values = [p["value"] for p in fam.points]
+    assert min(values) < ns["value"] < max(values)
+    for Me, outside in ((ns["value"] - 0.03, False), (ns["value"] + 0.03, True)):
+        seed = min(fam.points, key=lambda p: abs(p["value"] - Me))["orbit"]
+        bs = BesselSystem(cm, {**fam.values, "Me": Me}, R_MAX, orders=fam.start.system.N)
+        o = rpo.newton(bs, seed.z0, seed.period, seed.rotation, segments=1)
+        assert o.measures["shape"] == "oval" and o.period == pytest.approx(seed.period, rel=1e-2)
+        big = _largest_nontrivial(o)
+        assert (abs(big) > 1) is outside, (Me, big)
+        assert abs(big.imag) > 0.1                          # a complex pair, not a real multiplier
+        assert sum(abs(r) > 1 for r in o.nontrivial()) == (2 if outside else 0)
+        assert o.stable is not outside
+
+
 def _fails(argv, capsys, status=2):
     assert cli.main(argv) == status
     err = capsys.readouterr().err
