@@ -290,6 +290,7 @@ def periodic(model, start: str, max_radius: float | None = None, near: float | N
     if m["radius_range"][1] > bs.max_radius:
         raise rpo.RPOError(f"the orbit reaches r = {m['radius_range'][1]:.6g}, beyond max-radius {bs.max_radius:.6g} "
                            "for which the Bessel orders were chosen: run again with a larger --max-radius")
+    notes.extend(o.notes)
     notes.append(f"Bessel form: {bs.N} orders for r <= {bs.max_radius:.6g} (force truncation bound "
                  f"{bs.error_bound:.2g}); DOP853 at rtol {rpo.RTOL:g}; {o.segments} shooting segment(s)")
     notes.append("multipliers: eigenvalues of g(-phi) M (monodromy from the variational equations with the exact "

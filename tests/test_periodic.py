@@ -105,6 +105,25 @@ def test_an_rpo_from_a_trajectory_file_equals_the_one_from_the_hopf_start(ovals,
     assert np.allclose(a, b, atol=1e-6)
 
 
+@pytest.mark.parametrize("times", [2, 3])
+def test_a_guess_at_a_multiple_of_the_period_gives_the_smallest_period_with_a_note(ovals, times):
+    """An RPO is the smallest period T > 0: Newton's method fed the oval's state, slightly moved, with times T and
+    times phi converges there (the oval traversed `times` times), finds that it closes at T/times, and returns the
+    orbit of period T with a note; the oval itself closes at no T/m (m = 2 .. 6) and has no such note."""
+    res = ovals[FAR]
+    o, bs = res.orbit, res.system
+    assert rpo.closure(rpo.Shooting(bs), o) is None and o.notes == []
+    assert not any("smallest period" in n for n in res.notes)
+    z0 = o.z0 * (1 + 1e-5 * np.cos(np.arange(o.z0.size)))
+    out = rpo.newton(bs, z0, times * o.period * (1 + 1e-5), times * o.rotation, segments=1)
+    assert out.period == pytest.approx(o.period, rel=1e-6)
+    assert math.remainder(out.rotation - o.rotation, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    [note] = out.notes
+    assert f"closes at T/{times}" in note and "smallest period" in note
+    a, b = (sorted(x.nontrivial(), key=abs)[-3:] for x in (out, o))
+    assert np.allclose(a, b, atol=1e-6)                  # the multipliers of T, not their powers
+
+
 def test_the_json_and_the_plot(ovals, tmp_path, monkeypatch, capsys):
     data = ovals[FAR].as_json()
     assert set(data) >= {"model", "parameters", "family", "bifurcations", "notes"}

@@ -17,7 +17,8 @@ is one: periodic in a rotating frame.
 
 method: Newton's method on the shooting map (one segment per orbital period), with phase conditions fixing the
 time shift and the rotation; exact derivatives (the variational equations with the generated exact Jacobian,
-integrated with the state by scipy's DOP853 at rtol 1e-11).
+integrated with the state by scipy's DOP853 at rtol 1e-11). An orbit that converges at a multiple of its period
+(it closes at T/m, m = 2 .. 6) is reduced to the smallest period by Newton's method from T/m, with a note.
 
 starts:
   orbit:K     the family born at the Hopf point of the K-th circular orbit of `analyze`'s list (1-based: sense +1

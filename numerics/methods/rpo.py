@@ -14,6 +14,14 @@ eigenvectors lie closest to the span of f(z_0) and G z_0. Multipliers far inside
 eig of the product, accurate to about 1e-16 times |M| in absolute value (those near the unit circle, which decide
 stability, are accurate); each is given also as log|rho| and arg rho.
 
+The smallest period: an orbit Newton's method finds at T may already close at T/m (a guess near 2T converges to the
+orbit of period T traversed twice). After convergence the orbit is checked at T/m, m = 2 .. SUBPERIODS: it closes
+there where z(T/m) = g(phi') z(0) to a scaled defect below SUBPERIOD_TOL, phi' by Gauss-Newton on that defect from
+the angle of the position (g acts exactly, so phi' mod 2 pi is unique). For the largest such m, Newton's method is run
+again from (z(0), T/m, phi'), and that orbit (its multipliers are those of the smallest period, not their m-th
+powers) is returned with a note; repeated until the orbit closes at no T/m. The circle, which closes at every time,
+is not checked.
+
 Measures over one period (sampled from the dense output): mean radius and range, L = x v_y - y v_x (per unit mass)
 mean and range, the angle swept Dtheta (continuous), the lobes p = round(2 pi/|Dtheta|) (the radius oscillates
 p times a revolution, so in the frame turning by Dtheta - sign(Dtheta) 2 pi/p each period the path closes after p
@@ -46,6 +54,8 @@ CIRCLE_TOL = 1e-6               # a radius range below this times the mean radiu
 CHORD = 1e-4                    # chord steps (the Jacobian kept) below this scaled residual
 HALVINGS = 6                    # a Newton step halved at most this often
 SAMPLES = 400                   # samples of one period for the measures
+SUBPERIODS = 6                  # the converged orbit checked for closing at T/m, m = 2 .. SUBPERIODS
+SUBPERIOD_TOL = 1e-6            # a scaled defect at T/m below this: the orbit closes there (confirmed by Newton)
 
 
 class RPOError(RuntimeError):
@@ -104,7 +114,8 @@ class RPO:
     """A converged relative periodic orbit: z_0 (the state at t = 0), period T, rotation phi (the representative of
     phi mod 2 pi nearest the angle the drop sweeps in one period), the
     multipliers (eigenvalues of g(-phi) M), the indices of the two trivial ones, the scaled Newton residual, the
-    iterations and segments, and its measures over one period (`measures`)."""
+    iterations and segments, its measures over one period (`measures`) and notes (a reduction to the smallest
+    period)."""
 
     z0: np.ndarray
     period: float
@@ -116,6 +127,7 @@ class RPO:
     segments: int
     monodromy: np.ndarray
     measures: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
 
     @property
     def stable(self) -> bool:
@@ -137,7 +149,56 @@ def newton(bs, z0, T: float, phi: float, segments: int | None = None, tol: float
            maxiter: int | None = None, rtol: float = RTOL, orbital_period: float | None = None) -> RPO:
     """Newton's method on the m-segment shooting map from the guess (z0, T, phi) (see the module docstring), each
     step halved (up to HALVINGS times) until the scaled residual decreases; RPOError if it does not fall below tol
-    within maxiter (default NEWTON_MAX) iterations."""
+    within maxiter (default NEWTON_MAX) iterations. The orbit returned has the smallest period: where the converged
+    one closes at T/m (`closure`), Newton's method is run again from there, and the orbit says so in its notes."""
+    args = (segments, tol, maxiter, rtol, orbital_period)
+    o = _newton(bs, z0, T, phi, *args)
+    sh = Shooting(bs, rtol)
+    while (found := closure(sh, o)) is not None:
+        m, phi_m, defect = found
+        head = (f"the orbit Newton's method found at period {o.period:.10g} already closes at T/{m} (scaled defect "
+                f"{defect:.2g} at rotation {phi_m:.6g} rad)")
+        try:
+            reduced = _newton(bs, o.z0, o.period / m, phi_m, *args)
+        except RPOError as err:
+            o.notes.append(f"{head}, but Newton's method from there did not converge ({err}): the period kept")
+            return o
+        if reduced.measures["shape"] == "circle" or not math.isclose(reduced.period, o.period / m, rel_tol=1e-6):
+            o.notes.append(f"{head}, but Newton's method from there found another orbit (period "
+                           f"{reduced.period:.10g}, {reduced.measures['shape']}): the period kept")
+            return o
+        reduced.notes = o.notes + [f"{head}: reduced to the smallest period T = {reduced.period:.10g}, rotation "
+                                   f"{reduced.rotation:.10g} rad, by Newton's method from there (its multipliers "
+                                   "are those of the smallest period)"]
+        o = reduced
+    return o
+
+
+def closure(sh: Shooting, o: RPO):
+    """(m, phi', defect) for the largest m in 2 .. SUBPERIODS at which the orbit already closes, z(T/m) = g(phi')
+    z(0) to a scaled defect below SUBPERIOD_TOL (phi' by Gauss-Newton from the position's angle); None where it
+    closes at no T/m, or for the circle (which closes at every time)."""
+    if o.measures.get("shape") == "circle":
+        return None
+    z0 = o.z0
+    D = sh.scale(z0)
+    _, _, sol = sh.flow(z0, o.period, variational=False, dense=True)
+    found = None
+    for m in range(2, SUBPERIODS + 1):
+        zm = sol.sol(o.period / m)
+        phi = float(np.angle(complex(zm[0], zm[1]) * complex(z0[0], -z0[1])))
+        for _ in range(3):
+            gz = sh.g(phi) @ z0
+            r, d = (zm - gz) / D, (sh.G @ gz) / D
+            phi += float(r @ d / (d @ d))
+        defect = float(np.max(np.abs(zm - sh.g(phi) @ z0) / D))
+        if defect < SUBPERIOD_TOL:
+            found = (m, wrap(phi), defect)
+    return found
+
+
+def _newton(bs, z0, T: float, phi: float, segments, tol, maxiter, rtol, orbital_period) -> RPO:
+    """Newton's method from the guess (`newton`), without the check of the smallest period."""
     maxiter = maxiter or NEWTON_MAX
     sh = Shooting(bs, rtol)
     n = sh.n
