@@ -105,6 +105,25 @@ def test_an_rpo_from_a_trajectory_file_equals_the_one_from_the_hopf_start(ovals,
     assert np.allclose(a, b, atol=1e-6)
 
 
+@pytest.mark.parametrize("times", [2, 3])
+def test_a_guess_at_a_multiple_of_the_period_gives_the_smallest_period_with_a_note(ovals, times):
+    """An RPO is the smallest period T > 0: Newton's method fed the oval's state, slightly moved, with times T and
+    times phi converges there (the oval traversed `times` times), finds that it closes at T/times, and returns the
+    orbit of period T with a note; the oval itself closes at no T/m (m = 2 .. 6) and has no such note."""
+    res = ovals[FAR]
+    o, bs = res.orbit, res.system
+    assert rpo.closure(rpo.Shooting(bs), o) is None and o.notes == []
+    assert not any("smallest period" in n for n in res.notes)
+    z0 = o.z0 * (1 + 1e-5 * np.cos(np.arange(o.z0.size)))
+    out = rpo.newton(bs, z0, times * o.period * (1 + 1e-5), times * o.rotation, segments=1)
+    assert out.period == pytest.approx(o.period, rel=1e-6)
+    assert math.remainder(out.rotation - o.rotation, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    [note] = out.notes
+    assert f"closes at T/{times}" in note and "smallest period" in note
+    a, b = (sorted(x.nontrivial(), key=abs)[-3:] for x in (out, o))
+    assert np.allclose(a, b, atol=1e-6)                  # the multipliers of T, not their powers
+
+
 def test_the_json_and_the_plot(ovals, tmp_path, monkeypatch, capsys):
     data = ovals[FAR].as_json()
     assert set(data) >= {"model", "parameters", "family", "bifurcations", "notes"}
@@ -138,6 +157,40 @@ def test_continuation_down_to_the_hopf_point_which_direct_runs_confirm(ovals, mo
     for Me, stable in ((hopf["value"] - 1e-3, True), (hopf["value"] + 1e-3, False)):
         o = MO.analysis(cm, cm.values(**{**vals, "Me": Me}))[0][0]
         assert bool(o.stable) is stable, (Me, o.rightmost)
+
+
+def _largest_nontrivial(o) -> complex:
+    return max(o.nontrivial(), key=abs)
+
+
+def test_continuation_locates_a_neimark_sacker_point_which_direct_runs_on_either_side_confirm():
+    """The oval family followed from Me = 20 up to 22.4 (about three points over the range) reports a Neimark-Sacker
+    point: a complex pair leaving the unit circle. Newton's method of `periodic` (rpo.newton) run at fixed Me
+    0.03 below and above the located value (about ten times the bisection's resolution), each seeded with the
+    family's point nearest it, finds the oval with every non-trivial |rho| < 1 below and a complex pair with
+    |rho| > 1 above. (`periodic`'s own starts do not reach this oval: the Hopf guess fails past Me ~ 20.5, and a
+    kicked circle leaves the disc.)"""
+    from rayleigh_walker.derivations.periodic import continue_family
+    from rayleigh_walker.numerics.methods.bessel import BesselSystem
+    cm = builtin("path-memory")
+    lo, hi = 20.0, 22.4
+    fam = continue_family(cm, "orbit:1", "Me", lo, hi, points=3, max_radius=R_MAX, Me=lo)
+    [ns] = [b for b in fam.bifurcations if b["kind"] == "neimark-sacker"]
+    assert lo < ns["value"] < hi
+    rho = complex(ns["multiplier"])
+    assert abs(abs(rho) - 1) < 1e-2 and abs(rho.imag) > 0.1
+    values = [p["value"] for p in fam.points]
+    assert min(values) < ns["value"] < max(values)
+    for Me, outside in ((ns["value"] - 0.03, False), (ns["value"] + 0.03, True)):
+        seed = min(fam.points, key=lambda p: abs(p["value"] - Me))["orbit"]
+        bs = BesselSystem(cm, {**fam.values, "Me": Me}, R_MAX, orders=fam.start.system.N)
+        o = rpo.newton(bs, seed.z0, seed.period, seed.rotation, segments=1)
+        assert o.measures["shape"] == "oval" and o.period == pytest.approx(seed.period, rel=1e-2)
+        big = _largest_nontrivial(o)
+        assert (abs(big) > 1) is outside, (Me, big)
+        assert abs(big.imag) > 0.1                          # a complex pair, not a real multiplier
+        assert sum(abs(r) > 1 for r in o.nontrivial()) == (2 if outside else 0)
+        assert o.stable is not outside
 
 
 def _fails(argv, capsys, status=2):
