@@ -231,8 +231,9 @@ def plot_diagram(result: dict, path: str, units: str = "") -> None:
         b.axhline(0.0, color="0.6", lw=0.6)
         b.set_ylabel("lambda_max (1/time unit)")
     axes[-1, 0].set_xlabel(v["name"])
-    if units:
-        fig.text(0.01, 0.005, f"units: {units}", fontsize=6, va="bottom")
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    if units:                                   # below the axes, wrapped; bbox "tight" keeps it in the picture
+        import textwrap
+        fig.text(0.01, 0.0, textwrap.fill(f"units: {units}", 130), fontsize=6, va="top")
+    fig.savefig(path, dpi=130, bbox_inches="tight")
     plt.close(fig)

@@ -213,11 +213,14 @@ _AHEAD, _AHEAD_BRANCHES, _AHEAD_ONSETS = parallel.Ahead(), parallel.Ahead(), par
 _POOLS: list = []
 
 
-def start_ahead() -> None:
+def start_ahead(then=()) -> None:
     """Start `_compute`, `_compute_branches` and `_compute_onsets` beside this process, one after another in that
     order on one process (numerics.methods.parallel.ahead_executor: the claims need the first two, the figures
     only the last, and three processes sharing the second core with this one would delay the first threefold);
-    `runs()`, `branch_figure_runs()` and `onset_figure_runs()` collect them, each when first needed."""
+    `runs()`, `branch_figure_runs()` and `onset_figure_runs()` collect them, each when first needed.
+    then: more jobs (parallel.Ahead, fn), started after these on the same process (it has the path memory's
+    generated code loaded by then), or on their own where these ran already."""
+    ex = parallel.DEFAULT
     if runs.cache_info().currsize == 0:
         ex, owned = parallel.ahead_executor()
         if owned:
@@ -225,6 +228,8 @@ def start_ahead() -> None:
         _AHEAD.start(_compute, None, ex)
         _AHEAD_BRANCHES.start(_compute_branches, None, ex)
         _AHEAD_ONSETS.start(_compute_onsets, None, ex)
+    for job, fn in then:
+        job.start(fn, None, ex)
 
 
 def cancel_ahead() -> None:

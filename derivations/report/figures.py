@@ -478,3 +478,49 @@ def _finish(fig, ax, folder, name, xlabel, ylabel, title):
     ax.set_title(title, fontsize=8)
     ax.legend(fontsize=7)
     _save(fig, folder, name)
+
+
+# --- the orbit diagram of the stated drop in its well, run ahead -------------------------------------------------
+
+#: the built-in path memory in its well at its default drop and stiffness: Me over [10, 80] at 8 values, one run of
+#: 30 s each from its first orbit kicked by 1% in radius (the disc r <= 0.022 m), the maxima of r after 15 s and
+#: lambda_max of the same run (`rayleigh-walker orbit-diagram --model path-memory --vary Me=10:80:8 --t-max 30
+#: --skip 15 --kick 0.01 --max-radius 0.022 --lyapunov`): about 15 s on one core where the path memory's code is
+#: loaded
+ORBIT_DIAGRAM = {"source": ("builtin", "path-memory"), "vary": ("Me", 10.0, 80.0, 8),
+                 "options": {"t_max": 30.0, "skip": 15.0, "kick": 0.01, "max_radius": 0.022, "lyapunov": True,
+                             "start": "orbit:1"}}
+ORBIT_DIAGRAM_AHEAD = None      # the run ahead (numerics.methods.parallel.Ahead), made on first use
+
+
+def orbit_diagram_job(_=None) -> dict:
+    """The orbit diagram's run (derivations.chaos.orbit_diagram, its values serially where it runs)."""
+    from rayleigh_walker.derivations import chaos
+    d = ORBIT_DIAGRAM
+    return chaos.orbit_diagram(d["source"], d["vary"], {}, dict(d["options"]), executor=None)
+
+
+def orbit_diagram_ahead():
+    """The Ahead that keeps the orbit diagram's run: write.reproduce starts it after the path-memory runs, on their
+    process (derivations.ledger.pathmemory.start_ahead), and the figure collects it."""
+    global ORBIT_DIAGRAM_AHEAD
+    if ORBIT_DIAGRAM_AHEAD is None:
+        from rayleigh_walker.numerics.methods import parallel
+        ORBIT_DIAGRAM_AHEAD = parallel.Ahead()
+    return ORBIT_DIAGRAM_AHEAD
+
+
+@figure("pathmemory_orbit_diagram.png")
+def fig_pm_orbit_diagram(folder, **_):
+    """The route to chaos of the stated drop in its well (ORBIT_DIAGRAM): the local maxima of r against Me, and
+    lambda_max below on the same axis (derivations.chaos.plot_diagram, as `orbit-diagram --plot`)."""
+    from rayleigh_walker.derivations import chaos
+    from rayleigh_walker.theory.compiled import builtin
+    got = orbit_diagram_ahead().collect()
+    res = got[0] if got else orbit_diagram_job()
+    d = ORBIT_DIAGRAM
+    stated = {k: v for k, v in builtin(d["source"][1]).values().items() if k != d["vary"][0]}
+    chaos.plot_diagram(res, os.path.join(folder, "pathmemory_orbit_diagram.png"),
+                       "SI: m, s (lambda_max in 1/s); the default drop in its well: "
+                       + ", ".join(f"{k} = {v:.6g}" for k, v in stated.items())
+                       + f"; from orbit 1 kicked by {d['options']['kick']:.0%}, {d['options']['t_max']:g} s each")

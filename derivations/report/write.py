@@ -22,6 +22,7 @@ from rayleigh_walker.derivations.ledger import pathmemory as ledger_pathmemory
 from rayleigh_walker.derivations import progress
 from rayleigh_walker.derivations.ledger import verdicts
 from rayleigh_walker.derivations.report.equations import all_equations
+from rayleigh_walker.derivations.report import figures as report_figures
 from rayleigh_walker.derivations.report.figures import FIGURES, MEMORY_JOBS
 
 
@@ -71,7 +72,8 @@ def markdown(rows: list[dict]) -> str:
             "runs (the calibrated path over Me, the branches of the stated drop in a well and on a rotating bath at "
             "Me = " + ", ".join(f"{m:g}" for m in ledger_pathmemory.MAP_MEMORIES) + ", its unstable transient, the "
             "rotating bath at low memory, the onset diagrams in a well and on a rotating bath for Me in "
-            f"[{ledger_pathmemory.ONSET_MEMORY[1]:g}, {ledger_pathmemory.ONSET_MEMORY[2]:g}]). Cached on disk: the "
+            f"[{ledger_pathmemory.ONSET_MEMORY[1]:g}, {ledger_pathmemory.ONSET_MEMORY[2]:g}], and the orbit diagram "
+            "with lambda_max in the well). Cached on disk: the "
             "generated code, each claim's row of this table, equations.tex, each figure, the branches of the two "
             "branch figures, the two onset diagrams and the high-memory trajectory "
             "(theory.machinery.codegen.cached_result: keyed by the sources of theory/, numerics/ and derivations/, "
@@ -212,7 +214,10 @@ def _reproduce(out_dir: str, with_pdf: bool) -> list[dict]:
     found = _found(entries)
     if len(found) < len(entries):                # else nothing waits for them
         memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
-        ledger_pathmemory.start_ahead()          # the path-memory runs (calibrated path, orbit map, transient) too
+        # the path-memory runs (calibrated path, orbit map, transient) too, and after them the orbit diagram
+        diagram = [] if "figure pathmemory_orbit_diagram.png" in found else \
+            [(report_figures.orbit_diagram_ahead(), report_figures.orbit_diagram_job)]
+        ledger_pathmemory.start_ahead(then=diagram)
     try:
         with progress.stages(names, "reproduce") as say:
             done = {}
@@ -254,6 +259,7 @@ def _reproduce(out_dir: str, with_pdf: bool) -> list[dict]:
     finally:
         memory.cancel_background()
         ledger_pathmemory.cancel_ahead()
+        report_figures.orbit_diagram_ahead().cancel()
         if os.path.exists(tmp):
             shutil.rmtree(tmp, ignore_errors=True)
     return rows
