@@ -1,13 +1,13 @@
 """Lyapunov exponents and orbit diagrams of the path memory in its well (issue 26).
 
-    python benchmarks/bench_lyapunov.py [--periods P] [--values N]
+    python benchmarks/bench_lyapunov.py [--periods P] [--values N]     (--values 0: the exponents alone)
 
 The stated drop of theory/models/builtin/path_memory.py, started on its first orbit kicked by 1%, max-radius
 0.022 m (the chaotic walk at Me = 100 stays inside), rtol 1e-6 (DOP853 on the Bessel mode form).
-1. lambda_max at Me = 100 over P orbital periods (default 1000; the issue asks 10^4, which at this cost is about
-   ten times as long: the time is linear in P): the first K = 3 exponents, their spreads, the time, and the time
-   of the same run without tangents (the plain trajectory, same integrator and intervals); target: the exponents'
-   run within (K + 1) plain runs.
+1. lambda_max at Me = 100 over P orbital periods (default 10^4, as the issue asks: about 7 min with the
+   tangents and 2 min without on a quiet core, 2026-12-24; the time is linear in P): the first K = 3 exponents,
+   their spreads, the time (wall and CPU), and the time of the same run without tangents (the plain trajectory,
+   same integrator and intervals); target: the exponents' run within (K + 1) plain runs.
 2. An orbit diagram of N values (default 64) of Me in [15, 100], 20 s each with the maxima after 10 s, without
    --lyapunov: serially, on 2 local workers and on a Dask LocalCluster of 2 worker processes; the JSON compared.
 """
@@ -32,12 +32,12 @@ def exponents(periods: int, count: int = 3) -> None:
     period = 2 * math.pi * radius / speed
     t_max = periods * period
     skip = 20 * period
-    clock = time.perf_counter()
+    clock, cpu = time.perf_counter(), time.process_time()
     res, _ = CH.run(CM, {"Me": 100.0}, t_max, skip, count, rtol=RTOL, **START)
-    lyap = time.perf_counter() - clock
-    clock = time.perf_counter()
+    lyap, lyap_cpu = time.perf_counter() - clock, time.process_time() - cpu
+    clock, cpu = time.perf_counter(), time.process_time()
     plain, _ = CH.run(CM, {"Me": 100.0}, t_max, skip, 0, rtol=RTOL, **START)
-    alone = time.perf_counter() - clock
+    alone, alone_cpu = time.perf_counter() - clock, time.process_time() - cpu
     print(f"1. Me = 100, {periods} orbital periods of {period:.4g} s (t-max {t_max:.5g} s, skip {skip:.4g} s), "
           f"{res['meta']['states']} states, interval {res['interval']:.4g} s, {res['meta']['steps']} steps "
           f"(plain: {plain['meta']['steps']})")
@@ -47,6 +47,8 @@ def exponents(periods: int, count: int = 3) -> None:
     print(f"   time {lyap:.1f} s with {count} tangent vectors; plain trajectory {alone:.1f} s; ratio "
           f"{lyap / alone:.2f} (target <= K + 1 = {count + 1}); 10^4 periods would take about "
           f"{lyap * 1e4 / periods / 60:.0f} min")
+    # CPU time too: the ratio by CPU does not depend on what else the machine runs (a run beside others, or niced)
+    print(f"   CPU {lyap_cpu:.1f} s with tangents, {alone_cpu:.1f} s plain: ratio {lyap_cpu / alone_cpu:.2f}")
 
 
 def diagram(n: int) -> None:
@@ -75,8 +77,9 @@ def diagram(n: int) -> None:
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
-    ap.add_argument("--periods", type=int, default=1000)
-    ap.add_argument("--values", type=int, default=64)
+    ap.add_argument("--periods", type=int, default=10000)
+    ap.add_argument("--values", type=int, default=64, help="orbit diagram values (0: no diagram)")
     a = ap.parse_args()
     exponents(a.periods)
-    diagram(a.values)
+    if a.values > 0:
+        diagram(a.values)
