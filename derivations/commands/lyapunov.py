@@ -82,7 +82,7 @@ def run(args) -> int:
         return 0
     names = {d["index"]: d["symmetry"] for d in res["trivial"]}
     print(f"{res['model']}: {len(res['exponents'])} Lyapunov exponent(s) over t in [{res['skip']:g}, {res['t_max']:g}] "
-          f"(interval {res['interval']:.4g}; model units: 1/time)")
+          f"(interval {res['interval']:.4g}; the model's units, {res['units']}: exponents in 1/time)")
     for i, (e, s) in enumerate(zip(res["exponents"], res["spread"])):
         print(f"  lambda_{i + 1} = {e: .6g} +- {s:.2g}" + (f"  ({names[i]}: trivial)" if i in names else ""))
     ky = res["kaplan_yorke"]
