@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
+from rayleigh_walker.numerics.methods import parallel  # noqa: E402
 from rayleigh_walker.numerics.studies import floquet as mono  # noqa: E402
 from rayleigh_walker.theory.steps import energy, roots
 from rayleigh_walker.theory.paper import printed as paper, propulsion  # noqa: E402
@@ -490,7 +491,10 @@ def _finish(fig, ax, folder, name, xlabel, ylabel, title):
 ORBIT_DIAGRAM = {"source": ("builtin", "path-memory"), "vary": ("Me", 10.0, 80.0, 8),
                  "options": {"t_max": 30.0, "skip": 15.0, "kick": 0.01, "max_radius": 0.022, "lyapunov": True,
                              "start": "orbit:1"}}
-ORBIT_DIAGRAM_AHEAD = None      # the run ahead (numerics.methods.parallel.Ahead), made on first use
+#: the run ahead: write.reproduce starts it after the path-memory runs, on their process
+#: (derivations.ledger.pathmemory.start_ahead), and the figure collects it
+ORBIT_DIAGRAM_AHEAD = parallel.Ahead()
+ORBIT_DIAGRAM_FIGURE = "pathmemory_orbit_diagram.png"
 
 
 def orbit_diagram_job(_=None) -> dict:
@@ -500,27 +504,17 @@ def orbit_diagram_job(_=None) -> dict:
     return chaos.orbit_diagram(d["source"], d["vary"], {}, dict(d["options"]), executor=None)
 
 
-def orbit_diagram_ahead():
-    """The Ahead that keeps the orbit diagram's run: write.reproduce starts it after the path-memory runs, on their
-    process (derivations.ledger.pathmemory.start_ahead), and the figure collects it."""
-    global ORBIT_DIAGRAM_AHEAD
-    if ORBIT_DIAGRAM_AHEAD is None:
-        from rayleigh_walker.numerics.methods import parallel
-        ORBIT_DIAGRAM_AHEAD = parallel.Ahead()
-    return ORBIT_DIAGRAM_AHEAD
-
-
-@figure("pathmemory_orbit_diagram.png")
+@figure(ORBIT_DIAGRAM_FIGURE)
 def fig_pm_orbit_diagram(folder, **_):
     """The route to chaos of the stated drop in its well (ORBIT_DIAGRAM): the local maxima of r against Me, and
     lambda_max below on the same axis (derivations.chaos.plot_diagram, as `orbit-diagram --plot`)."""
     from rayleigh_walker.derivations import chaos
     from rayleigh_walker.theory.compiled import builtin
-    got = orbit_diagram_ahead().collect()
+    got = ORBIT_DIAGRAM_AHEAD.collect()
     res = got[0] if got else orbit_diagram_job()
     d = ORBIT_DIAGRAM
     stated = {k: v for k, v in builtin(d["source"][1]).values().items() if k != d["vary"][0]}
-    chaos.plot_diagram(res, os.path.join(folder, "pathmemory_orbit_diagram.png"),
+    chaos.plot_diagram(res, os.path.join(folder, ORBIT_DIAGRAM_FIGURE),
                        "SI: m, s (lambda_max in 1/s); the default drop in its well: "
                        + ", ".join(f"{k} = {v:.6g}" for k, v in stated.items())
                        + f"; from orbit 1 kicked by {d['options']['kick']:.0%}, {d['options']['t_max']:g} s each")

@@ -215,8 +215,8 @@ def _reproduce(out_dir: str, with_pdf: bool) -> list[dict]:
     if len(found) < len(entries):                # else nothing waits for them
         memory.start_background(MEMORY_JOBS)     # the one-bounce runs, on the second core meanwhile
         # the path-memory runs (calibrated path, orbit map, transient) too, and after them the orbit diagram
-        diagram = [] if "figure pathmemory_orbit_diagram.png" in found else \
-            [(report_figures.orbit_diagram_ahead(), report_figures.orbit_diagram_job)]
+        diagram = [] if f"figure {report_figures.ORBIT_DIAGRAM_FIGURE}" in found else \
+            [(report_figures.ORBIT_DIAGRAM_AHEAD, report_figures.orbit_diagram_job)]
         ledger_pathmemory.start_ahead(then=diagram)
     try:
         with progress.stages(names, "reproduce") as say:
@@ -259,7 +259,7 @@ def _reproduce(out_dir: str, with_pdf: bool) -> list[dict]:
     finally:
         memory.cancel_background()
         ledger_pathmemory.cancel_ahead()
-        report_figures.orbit_diagram_ahead().cancel()
+        report_figures.ORBIT_DIAGRAM_AHEAD.cancel()
         if os.path.exists(tmp):
             shutil.rmtree(tmp, ignore_errors=True)
     return rows
